@@ -1,0 +1,26 @@
+# The C# wrapper (DroneCine.dll, compiled with Debian's mcs at C# 7.2, mono 6.8's newest, a subset of
+# Unity's 7.3) and its
+# smoke tests, run under mono by ctest against the freshly built libdronecine.so.
+find_program(MCS mcs)
+find_program(MONO mono)
+if(NOT MCS OR NOT MONO)
+  message(WARNING "mcs/mono not found: C# wrapper and smoke tests skipped (scripts/setup.sh installs them)")
+  return()
+endif()
+file(GLOB DC_CS_RUNTIME CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/DroneCine/Runtime/*.cs)
+file(GLOB DC_CS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cs)
+set(DC_CS_DLL ${CMAKE_BINARY_DIR}/csharp/DroneCine.dll)
+set(DC_CS_EXE ${CMAKE_BINARY_DIR}/csharp/DroneCineSmoke.exe)
+add_custom_command(OUTPUT ${DC_CS_DLL}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/csharp
+  COMMAND ${MCS} -nologo -langversion:7.2 -warnaserror+ -target:library -unsafe- -out:${DC_CS_DLL} ${DC_CS_RUNTIME}
+  DEPENDS ${DC_CS_RUNTIME} COMMENT "mcs DroneCine.dll")
+add_custom_command(OUTPUT ${DC_CS_EXE}
+  COMMAND ${MCS} -nologo -langversion:7.2 -warnaserror+ -r:${DC_CS_DLL} -out:${DC_CS_EXE} ${DC_CS_TESTS}
+  COMMAND ${CMAKE_COMMAND} -E copy ${DC_CS_DLL} ${CMAKE_BINARY_DIR}/csharp/
+  DEPENDS ${DC_CS_TESTS} ${DC_CS_DLL} COMMENT "mcs DroneCineSmoke.exe")
+add_custom_target(csharp ALL DEPENDS ${DC_CS_EXE} dronecine)
+add_test(NAME csharp_smoke COMMAND ${MONO} --debug ${DC_CS_EXE} ${CMAKE_SOURCE_DIR}/samples)
+set_tests_properties(csharp_smoke PROPERTIES
+  ENVIRONMENT "LD_LIBRARY_PATH=${CMAKE_BINARY_DIR}/lib;MONO_ENV_OPTIONS="
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/csharp)

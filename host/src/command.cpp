@@ -1,0 +1,55 @@
+#include "command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace host {
+
+std::vector<Command>& commands() {
+  static std::vector<Command> all;
+  return all;
+}
+
+void check(dc_context* ctx, dc_status s, const std::string& what) {
+  if (s == DC_OK) return;
+  throw HostError(what + " failed (" + dc_status_name(s) + "): " + dc_last_error(ctx));
+}
+
+Context::Context() {
+  if (dc_abi_version() != DC_ABI_VERSION)
+    throw HostError("libdronecine ABI " + std::to_string(dc_abi_version()) + " does not match the host's " +
+                    std::to_string(DC_ABI_VERSION));
+  if (dc_context_create(&ctx_) != DC_OK) throw HostError("dc_context_create failed");
+}
+
+dc_vec3 parse_vec3(const std::string& text, const std::string& option) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw HostError(option + " expects X,Y,Z numbers, got '" + text + "'");
+    }
+  }
+  if (v.size() != 3 || !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+    throw HostError(option + " expects three finite numbers X,Y,Z, got '" + text + "'");
+  return {v[0], v[1], v[2]};
+}
+
+void load_scene(const Context& ctx, const std::string& path, int up_axis) {
+  dc_scene_settings s = dc_default_scene_settings();
+  if (up_axis < 0) {
+    std::string ext = path.substr(path.find_last_of('.') + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    up_axis = (ext == "gltf" || ext == "glb" || ext == "fbx") ? DC_UP_Y : DC_UP_Z;
+  }
+  s.up_axis = up_axis;
+  ctx.check(dc_scene_load_file(ctx.get(), path.c_str(), &s), "loading scene '" + path + "'");
+}
+
+}  // namespace host

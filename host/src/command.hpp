@@ -1,0 +1,55 @@
+#pragma once
+// Host subcommands register themselves here (one file per command), so adding a command
+// never touches main.cpp.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dronecine/dronecine.h"
+
+namespace host {
+
+// A host failure with a sentence for the user; main prints it and exits 1.
+struct HostError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Command {
+  std::string name;
+  std::string help;
+  // Adds options to the subcommand; returns the action run when it is chosen.
+  std::function<std::function<int()>(CLI::App&)> setup;
+};
+
+std::vector<Command>& commands();
+struct Register {
+  explicit Register(Command c) { commands().push_back(std::move(c)); }
+};
+
+// Throws HostError with the library's sentence if s is not DC_OK.
+void check(dc_context* ctx, dc_status s, const std::string& what);
+
+// RAII owner of a context.
+class Context {
+ public:
+  Context();
+  ~Context() { dc_context_destroy(ctx_); }
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+  dc_context* get() const { return ctx_; }
+  void check(dc_status s, const std::string& what) const { host::check(ctx_, s, what); }
+
+ private:
+  dc_context* ctx_ = nullptr;
+};
+
+// "x,y,z" -> vec3; throws HostError naming the option.
+dc_vec3 parse_vec3(const std::string& text, const std::string& option);
+
+// Loads a scene file with the up axis guessed from the extension (.gltf/.glb/.fbx: Y up).
+void load_scene(const Context& ctx, const std::string& path, int up_axis = -1);
+
+}  // namespace host

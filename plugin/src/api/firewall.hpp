@@ -1,0 +1,64 @@
+#pragma once
+// The exception firewall and argument checks shared by every api/*.cpp file. Nothing thrown
+// inside the core ever leaves a dc_ function: it becomes a status and a sentence.
+#include <cmath>
+#include <new>
+#include <string>
+
+#include "api/context.hpp"
+#include "common/error.hpp"
+#include "geometry/types.hpp"
+
+namespace dronecine::api {
+
+using dronecine::fail;
+using dronecine::Status;
+
+template <typename F>
+dc_status guarded(dc_context* ctx, const char* fn, F&& body) {
+  if (!ctx) return DC_ERROR_NULL_ARGUMENT;
+  try {
+    body();
+    return DC_OK;
+  } catch (const Error& e) {
+    return ctx->record(static_cast<dc_status>(e.status()), std::string(fn) + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    return ctx->record(DC_ERROR_INTERNAL, std::string(fn) + ": out of memory");
+  } catch (const std::exception& e) {
+    return ctx->record(DC_ERROR_INTERNAL, std::string(fn) + ": internal error: " + e.what());
+  } catch (...) {
+    return ctx->record(DC_ERROR_INTERNAL, std::string(fn) + ": unknown internal error");
+  }
+}
+
+template <typename T>
+void require(const T* p, const char* name) {
+  if (!p) fail(Status::NullArgument, name, " is NULL");
+}
+
+// Settings structs must come from their dc_default_*() function: the size field says so.
+template <typename T>
+void require_settings(const T* p, const char* name) {
+  require(p, name);
+  if (p->size != static_cast<int32_t>(sizeof(T)))
+    fail(Status::BadSettings, name, "->size is ", p->size, " but sizeof is ", sizeof(T),
+         ": initialise it from its dc_default_* function");
+}
+
+inline void require_finite(double v, const char* name) {
+  if (!std::isfinite(v)) fail(Status::InvalidArgument, name, " is not finite (", v, ")");
+}
+
+inline geometry::Vec3 to_vec(const dc_vec3& v, const char* name) {
+  if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
+    fail(Status::InvalidArgument, name, " is not finite (", v.x, ", ", v.y, ", ", v.z, ")");
+  return {v.x, v.y, v.z};
+}
+inline dc_vec3 from_vec(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+inline scene::Scene& require_scene(dc_context* ctx) {
+  if (!ctx->scene) fail(Status::NoScene, "no scene is loaded (call dc_scene_load_file or dc_scene_load_arrays first)");
+  return *ctx->scene;
+}
+
+}  // namespace dronecine::api

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package the build, the tests and the host need. Idempotent:
+# a machine that already has them only pays for one dpkg query.
+set -euo pipefail
+PKGS=(build-essential cmake ninja-build ccache pkg-config git
+      libeigen3-dev libfcl-dev libembree-dev libassimp-dev coinor-libipopt-dev
+      libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libstb-dev
+      mono-mcs mono-runtime libmono-system-core4.0-cil)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

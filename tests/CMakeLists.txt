@@ -1,0 +1,40 @@
+find_package(GTest REQUIRED)
+# One GoogleTest executable per folder of tests/ (one suite per module). Core-module suites
+# link the static core; suites under api/ link only the shared plugin, as an engine would.
+set(DC_SAMPLES_DIR ${CMAKE_SOURCE_DIR}/samples)
+file(GLOB DC_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${DC_TEST_DIRS})
+  get_filename_component(name ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR name STREQUAL "bench" OR name STREQUAL "install" OR name STREQUAL "support")
+    continue()
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  add_executable(test_${name} ${srcs})
+  target_compile_options(test_${name} PRIVATE ${DC_WARNINGS})
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(test_${name} PRIVATE DC_SAMPLES_DIR="${DC_SAMPLES_DIR}"
+    DC_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" DC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  if(name STREQUAL "api")
+    target_link_libraries(test_${name} PRIVATE dronecine GTest::gtest GTest::gtest_main)
+  elseif(name STREQUAL "host" OR name STREQUAL "sim" OR name STREQUAL "hardware")
+    target_link_libraries(test_${name} PRIVATE dronecine dronecine_sim dronecine_hardware dronecine_core GTest::gtest GTest::gtest_main)
+  else()
+    target_link_libraries(test_${name} PRIVATE dronecine_core GTest::gtest GTest::gtest_main)
+  endif()
+  add_test(NAME ${name} COMMAND test_${name} --gtest_brief=1)
+  set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()
+
+if(DC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# The install test: install into a scratch prefix, then build samples/minimal.c against it
+# with find_package(dronecine), and run it.
+add_test(NAME install_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install_package PROPERTIES TIMEOUT 300)

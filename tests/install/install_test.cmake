@@ -1,0 +1,26 @@
+# Installs the built project into a scratch prefix and builds samples/minimal.c against the
+# installed package config, then runs it on the default scene.
+set(prefix ${BUILD_DIR}/install-test/prefix)
+set(work ${BUILD_DIR}/install-test/build)
+file(REMOVE_RECURSE ${BUILD_DIR}/install-test)
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
+  RESULT_VARIABLE rc OUTPUT_QUIET)
+if(rc)
+  message(FATAL_ERROR "cmake --install failed (${rc})")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${work}
+  -DCMAKE_PREFIX_PATH=${prefix} -DMINIMAL_C=${SOURCE_DIR}/samples/minimal.c
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "configuring against the installed package failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${work} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "building samples/minimal.c against the installed package failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${work}/minimal ${prefix}/share/dronecine/samples/scenes/studio.obj
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+if(rc)
+  message(FATAL_ERROR "minimal failed (${rc}):\n${err}")
+endif()
