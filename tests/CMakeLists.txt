@@ -38,3 +38,8 @@ add_test(NAME install_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install_package PROPERTIES TIMEOUT 300)
+
+# The committed sample scenes are exactly what samples/gen produces.
+add_test(NAME samples_up_to_date
+  COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:dronecine-gen-scenes> -DSAMPLES=${CMAKE_SOURCE_DIR}/samples/scenes
+          -DWORK=${CMAKE_BINARY_DIR}/samples-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/samples_check.cmake)

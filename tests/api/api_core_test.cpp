@@ -1,0 +1,182 @@
+// The C ABI as an engine sees it: statuses, sentences, stale ids, no exception or crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "box_mesh.hpp"
+#include "dronecine/dronecine.h"
+
+namespace {
+
+struct Ctx {
+  dc_context* c = nullptr;
+  Ctx() { EXPECT_EQ(dc_context_create(&c), DC_OK); }
+  ~Ctx() { dc_context_destroy(c); }
+  void load_cube() {
+    auto s = dctest::floor_and_cube();
+    dc_scene_settings st = dc_default_scene_settings();
+    st.has_ceiling = 1;
+    st.ceiling_z = 3;
+    ASSERT_EQ(dc_scene_load_arrays(c, s.xyz.data(), s.vertex_count(), s.indices.data(), s.triangle_count(), &st), DC_OK)
+        << dc_last_error(c);
+  }
+  std::string error() { return dc_last_error(c); }
+};
+
+}  // namespace
+
+TEST(ApiCore, VersionAndStatusNames) {
+  EXPECT_EQ(dc_abi_version(), DC_ABI_VERSION);
+  EXPECT_STREQ(dc_status_name(DC_ERROR_IO), "DC_ERROR_IO");
+  EXPECT_STREQ(dc_status_name(static_cast<dc_status>(999)), "DC_STATUS_UNKNOWN");
+  EXPECT_EQ(dc_context_create(nullptr), DC_ERROR_NULL_ARGUMENT);
+  dc_context_destroy(nullptr);  // accepted and ignored
+}
+
+TEST(ApiCore, FirstErrorIsKeptUntilRead) {
+  Ctx x;
+  const dc_scene_settings st = dc_default_scene_settings();
+  EXPECT_EQ(dc_scene_load_file(x.c, "/no/such/first.obj", &st), DC_ERROR_IO);
+  EXPECT_EQ(dc_scene_load_file(x.c, "/no/such/second.obj", &st), DC_ERROR_IO);
+  EXPECT_EQ(dc_last_status(x.c), DC_ERROR_IO);
+  const std::string e = x.error();
+  EXPECT_NE(e.find("first.obj"), std::string::npos) << e;
+  EXPECT_NE(e.find("dc_scene_load_file"), std::string::npos) << "the sentence names the call: " << e;
+  EXPECT_EQ(x.error(), "") << "reading clears it";
+  EXPECT_EQ(dc_last_status(x.c), DC_OK);
+}
+
+TEST(ApiCore, NullPointersAreStatusesNotCrashes) {
+  Ctx x;
+  x.load_cube();
+  const dc_scene_settings st = dc_default_scene_settings();
+  EXPECT_EQ(dc_scene_load_file(x.c, nullptr, &st), DC_ERROR_NULL_ARGUMENT);
+  EXPECT_NE(x.error().find("path"), std::string::npos);
+  EXPECT_EQ(dc_scene_load_file(x.c, "x.obj", nullptr), DC_ERROR_NULL_ARGUMENT);
+  x.error();
+  EXPECT_EQ(dc_scene_load_arrays(x.c, nullptr, 3, nullptr, 1, &st), DC_ERROR_NULL_ARGUMENT);
+  x.error();
+  EXPECT_EQ(dc_scene_clearance(x.c, {1, 1, 1}, nullptr, nullptr), DC_ERROR_NULL_ARGUMENT);
+  x.error();
+  EXPECT_EQ(dc_scene_raycast(x.c, nullptr, nullptr, 1, 10, nullptr), DC_ERROR_NULL_ARGUMENT);
+  x.error();
+  EXPECT_EQ(dc_scene_get_info(x.c, nullptr), DC_ERROR_NULL_ARGUMENT);
+  x.error();
+  EXPECT_EQ(dc_scene_clearance(nullptr, {1, 1, 1}, nullptr, nullptr), DC_ERROR_NULL_ARGUMENT);
+  double d = -1;
+  EXPECT_EQ(dc_scene_clearance(x.c, {2, 2, 1.5}, &d, nullptr), DC_OK) << "still usable";
+  EXPECT_NEAR(d, 1.5, 1e-6);
+}
+
+TEST(ApiCore, NaNAndRangeErrorsNameTheArgument) {
+  Ctx x;
+  x.load_cube();
+  double d;
+  EXPECT_EQ(dc_scene_clearance(x.c, {NAN, 1, 1}, &d, nullptr), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("p is not finite"), std::string::npos);
+  int32_t c;
+  EXPECT_EQ(dc_scene_sphere_collides(x.c, {1, 1, 1}, -2, &c), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("radius"), std::string::npos);
+  dc_vec3 o{1, 1, 1}, zero{0, 0, 0};
+  dc_ray_hit h;
+  EXPECT_EQ(dc_scene_raycast(x.c, &o, &zero, 1, 10, &h), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("zero length"), std::string::npos);
+  EXPECT_EQ(dc_scene_free_volume(x.c, 0, &d), DC_ERROR_INVALID_ARGUMENT);
+  x.error();
+  dc_scene_settings st = dc_default_scene_settings();
+  st.up_axis = 7;
+  EXPECT_EQ(dc_scene_load_file(x.c, DC_SAMPLES_DIR "/scenes/studio.obj", &st), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("up_axis"), std::string::npos);
+}
+
+TEST(ApiCore, SettingsNotFromDefaultsAreRefused) {
+  Ctx x;
+  dc_scene_settings st{};  // size 0: hand-initialised
+  EXPECT_EQ(dc_scene_load_file(x.c, DC_SAMPLES_DIR "/scenes/studio.obj", &st), DC_ERROR_BAD_SETTINGS);
+  EXPECT_NE(x.error().find("dc_default"), std::string::npos);
+  dc_obstacle_desc d = dc_default_obstacle_desc();
+  d.size = 3;
+  x.load_cube();
+  dc_obstacle_id id;
+  EXPECT_EQ(dc_obstacle_add(x.c, &d, &id), DC_ERROR_BAD_SETTINGS);
+}
+
+TEST(ApiCore, NoSceneIsAClearStatus) {
+  Ctx x;
+  double d;
+  EXPECT_EQ(dc_scene_clearance(x.c, {0, 0, 0}, &d, nullptr), DC_ERROR_NO_SCENE);
+  EXPECT_NE(x.error().find("no scene"), std::string::npos);
+  dc_obstacle_desc desc = dc_default_obstacle_desc();
+  dc_obstacle_id id;
+  EXPECT_EQ(dc_obstacle_add(x.c, &desc, &id), DC_ERROR_NO_SCENE);
+}
+
+TEST(ApiCore, FailedLoadKeepsThePreviousScene) {
+  Ctx x;
+  x.load_cube();
+  const dc_scene_settings st = dc_default_scene_settings();
+  EXPECT_EQ(dc_scene_load_file(x.c, "/no/such.obj", &st), DC_ERROR_IO);
+  dc_scene_info info{};
+  info.size = sizeof info;
+  ASSERT_EQ(dc_scene_get_info(x.c, &info), DC_OK);
+  EXPECT_EQ(info.triangle_count, 24);
+}
+
+TEST(ApiObstacles, GenerationsCatchStaleIds) {
+  Ctx x;
+  x.load_cube();
+  dc_obstacle_desc d = dc_default_obstacle_desc();
+  d.centre = {2, 2, 2};
+  dc_obstacle_id a, b;
+  ASSERT_EQ(dc_obstacle_add(x.c, &d, &a), DC_OK);
+  EXPECT_GT(a.index, 0);
+  EXPECT_GT(a.generation, 0u);
+  ASSERT_EQ(dc_obstacle_remove(x.c, a), DC_OK);
+  ASSERT_EQ(dc_obstacle_add(x.c, &d, &b), DC_OK);
+  EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_ERROR_UNKNOWN_ID);
+  EXPECT_NE(x.error().find("stale"), std::string::npos);
+  EXPECT_EQ(dc_obstacle_move(x.c, dc_obstacle_id{}, {3, 3, 2}, 0), DC_ERROR_UNKNOWN_ID) << "all-zero id is none";
+  x.error();
+  EXPECT_EQ(dc_obstacle_move(x.c, b, {3, 3, NAN}, 0), DC_ERROR_INVALID_ARGUMENT);
+  x.error();
+  EXPECT_EQ(dc_obstacle_move(x.c, b, {3, 3, 2}, 0), DC_OK);
+  int32_t n = 0;
+  EXPECT_EQ(dc_obstacle_count(x.c, &n), DC_OK);
+  EXPECT_EQ(n, 1);
+  d.kind = 9;
+  EXPECT_EQ(dc_obstacle_add(x.c, &d, &b), DC_ERROR_INVALID_ARGUMENT);
+}
+
+TEST(ApiObstacles, SurviveASceneReload) {
+  Ctx x;
+  x.load_cube();
+  dc_obstacle_desc d = dc_default_obstacle_desc();
+  d.centre = {2, 2, 2};
+  dc_obstacle_id a;
+  ASSERT_EQ(dc_obstacle_add(x.c, &d, &a), DC_OK);
+  x.load_cube();
+  EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_OK) << x.error();
+}
+
+TEST(ApiScene, RaycastBatchReportsKinds) {
+  Ctx x;
+  x.load_cube();
+  dc_obstacle_desc d = dc_default_obstacle_desc();
+  d.centre = {2, 5, 0.5};
+  d.radius = 0.25;
+  dc_obstacle_id id;
+  ASSERT_EQ(dc_obstacle_add(x.c, &d, &id), DC_OK);
+  const dc_vec3 o[3] = {{5, 1, 0.5}, {2, 1, 0.5}, {5, 1, 2}};
+  const dc_vec3 dir[3] = {{0, 1, 0}, {0, 1, 0}, {0, 0, 1}};
+  dc_ray_hit h[3];
+  ASSERT_EQ(dc_scene_raycast(x.c, o, dir, 3, 50, h), DC_OK);
+  EXPECT_EQ(h[0].hit, 1);
+  EXPECT_EQ(h[0].kind, 0);
+  EXPECT_NEAR(h[0].distance, 3.5, 1e-5);
+  EXPECT_EQ(h[1].hit, 1);
+  EXPECT_EQ(h[1].kind, 1);
+  EXPECT_NEAR(h[1].distance, 3.75, 1e-9);
+  EXPECT_EQ(h[2].hit, 0);
+  EXPECT_EQ(h[2].primitive, -1);
+}
