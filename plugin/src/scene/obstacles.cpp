@@ -157,54 +157,25 @@ void check_shape(const Shape& s) {
   }
 }
 
-ObstacleSet::Slot& ObstacleSet::slot(ObstacleId id) {
-  if (id.index <= 0 || id.index > static_cast<int32_t>(slots_.size()))
-    fail(Status::UnknownId, "obstacle id {index ", id.index, ", generation ", id.generation, "} was never issued");
-  Slot& s = slots_[id.index - 1];
-  if (!s.alive || s.generation != id.generation)
-    fail(Status::UnknownId, "obstacle id {index ", id.index, ", generation ", id.generation,
-         "} is stale (removed; current generation ", s.generation, ")");
-  return s;
-}
-
 ObstacleId ObstacleSet::add(const Shape& shape) {
   check_shape(shape);
-  int32_t index;
-  if (!free_.empty()) {
-    index = free_.back();
-    free_.pop_back();
-  } else {
-    slots_.push_back({});
-    index = static_cast<int32_t>(slots_.size());
-  }
-  Slot& s = slots_[index - 1];
-  s.shape = shape;
-  s.alive = true;
-  ++s.generation;  // generations start at 1 so an all-zero id is never valid
-  ++live_;
   ++version_;
-  return {index, s.generation};
+  return slots_.add(shape);
 }
 
 void ObstacleSet::move(ObstacleId id, const Vec3& centre, double yaw) {
-  Slot& s = slot(id);
-  Shape moved = s.shape;
+  Shape moved = slots_.get(id);
   moved.centre = centre;
   moved.yaw = yaw;
   check_shape(moved);
-  s.shape = moved;
+  slots_.get(id) = moved;
   ++version_;
 }
 
 void ObstacleSet::remove(ObstacleId id) {
-  Slot& s = slot(id);
-  s.alive = false;
-  free_.push_back(id.index);
-  --live_;
+  slots_.remove(id);
   ++version_;
 }
-
-const Shape& ObstacleSet::get(ObstacleId id) const { return const_cast<ObstacleSet*>(this)->slot(id).shape; }
 
 double ObstacleSet::signed_distance(const Vec3& p, int32_t* nearest_index, Vec3* closest) const {
   double best = INFINITY;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/slot_map.hpp"
 #include "geometry/types.hpp"
 
 namespace dronecine::scene {
@@ -33,42 +34,31 @@ struct Shape {
 // Validates a shape; throws dronecine::Error naming the bad field.
 void check_shape(const Shape& s);
 
-struct ObstacleId {
-  int32_t index = 0;  // 1-based; 0 is "none"
-  uint32_t generation = 0;
-};
+using ObstacleId = common::SlotId;
 
 class ObstacleSet {
  public:
   ObstacleId add(const Shape& s);
   void move(ObstacleId id, const Vec3& centre, double yaw);
   void remove(ObstacleId id);
-  const Shape& get(ObstacleId id) const;
+  const Shape& get(ObstacleId id) const { return slots_.get(id); }
   // Live obstacle by 1-based slot index (as reported by queries); no generation check.
-  const Shape& at_index(int32_t index) const { return slots_.at(index - 1).shape; }
-  int32_t count() const { return live_; }
+  const Shape& at_index(int32_t index) const { return slots_.at_index(index); }
+  int32_t count() const { return slots_.count(); }
   // Version bumped on every change, so dependants (the roadmap tags) know to refresh.
   uint64_t version() const { return version_; }
 
+  // f(slot index, shape) over live obstacles in index order.
   template <typename F>
   void for_each(F&& f) const {
-    for (size_t i = 0; i < slots_.size(); ++i)
-      if (slots_[i].alive) f(static_cast<int32_t>(i + 1), slots_[i].shape);
+    slots_.for_each([&](common::SlotId id, const Shape& s) { f(id.index, s); });
   }
   double signed_distance(const Vec3& p, int32_t* nearest_index = nullptr, Vec3* closest = nullptr) const;
   // Nearest ray entry among obstacles: (t, obstacle index).
   std::optional<std::pair<double, int32_t>> ray_entry(const Vec3& o, const Vec3& d, double max_t) const;
 
  private:
-  struct Slot {
-    Shape shape;
-    uint32_t generation = 0;
-    bool alive = false;
-  };
-  Slot& slot(ObstacleId id);
-  std::vector<Slot> slots_;
-  std::vector<int32_t> free_;
-  int32_t live_ = 0;
+  common::SlotMap<Shape> slots_{"obstacle"};
   uint64_t version_ = 0;
 };
 
