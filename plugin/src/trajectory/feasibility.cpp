@@ -1,0 +1,88 @@
+#include "trajectory/feasibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dronecine::trajectory {
+
+namespace {
+// Stretch a little past the measured ratio: peaks between samples can exceed the samples.
+constexpr double kRetimeMargin = 1.02;
+constexpr int kLocalRounds = 6;
+
+double ratio(const SegmentPeaks& p, const DynamicLimits& l) {
+  return std::max(p.speed / l.max_speed, std::sqrt(p.acceleration / l.max_acceleration));
+}
+
+SegmentPeaks overall(const std::vector<SegmentPeaks>& peaks) {
+  SegmentPeaks o;
+  for (const auto& p : peaks) o.speed = std::max(o.speed, p.speed), o.acceleration = std::max(o.acceleration, p.acceleration);
+  return o;
+}
+
+double total(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return s;
+}
+}  // namespace
+
+std::vector<double> allocate_times(const KeyMatrix& keys, const TimeAllocation& alloc, const DynamicLimits& limits) {
+  const int n = static_cast<int>(keys.rows()) - 1;
+  std::vector<double> T(static_cast<size_t>(std::max(n, 0)));
+  const double v = std::min(alloc.nominal_speed, limits.max_speed);
+  for (int i = 0; i < n; ++i) {
+    const double L = (keys.row(i + 1) - keys.row(i)).norm();
+    T[static_cast<size_t>(i)] = std::max(alloc.min_segment_time, L / v);
+  }
+  if (n > 0) {
+    const double ramp = v / (2 * limits.max_acceleration);
+    T.front() += ramp;
+    T.back() += ramp;
+  }
+  return T;
+}
+
+std::vector<SegmentPeaks> measure_peaks(const PiecewiseQuintic& curve) {
+  std::vector<SegmentPeaks> out(static_cast<size_t>(curve.segment_count()));
+  for (int i = 0; i < curve.segment_count(); ++i) {
+    const double T = curve.segment_durations()[static_cast<size_t>(i)];
+    auto& p = out[static_cast<size_t>(i)];
+    for (int k = 0; k <= kPeakSamples; ++k) {
+      const double s = T * k / kPeakSamples;
+      p.speed = std::max(p.speed, curve.segment_evaluate(i, s, 1).norm());
+      p.acceleration = std::max(p.acceleration, curve.segment_evaluate(i, s, 2).norm());
+    }
+  }
+  return out;
+}
+
+RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits) {
+  const double original = total(durations);
+  RetimeResult r;
+  r.curve = C4System(durations).interpolate(keys);
+  auto peaks = measure_peaks(r.curve);
+  for (int round = 0; round < kLocalRounds; ++round) {
+    bool changed = false;
+    for (size_t i = 0; i < durations.size(); ++i) {
+      const double q = ratio(peaks[i], limits);
+      if (q > 1) durations[i] *= q * kRetimeMargin, changed = true;
+    }
+    if (!changed) break;
+    r.retimed = true;
+    r.curve = C4System(durations).interpolate(keys);
+    peaks = measure_peaks(r.curve);
+  }
+  const double worst = ratio(overall(peaks), limits);
+  if (worst > 1) {
+    r.retimed = true;
+    for (double& T : durations) T *= worst * kRetimeMargin;
+    r.curve = C4System(durations).interpolate(keys);
+    peaks = measure_peaks(r.curve);
+  }
+  r.peak = overall(peaks);
+  r.slowdown = total(durations) / original;
+  return r;
+}
+
+}  // namespace dronecine::trajectory

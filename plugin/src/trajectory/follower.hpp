@@ -1,0 +1,54 @@
+#pragma once
+// Time-free following (section 6.4): the user (or a scenario) drives the speed along the
+// curve; each step tracks the curve point closest to the drone, monotonically from the
+// previous one, and produces the goal ahead of it with its velocity and acceleration as the
+// controller's feed-forward.
+#include <memory>
+
+#include "trajectory/arc_length.hpp"
+
+namespace dronecine::trajectory {
+
+enum class FollowInput {
+  Acceleration = 0,  // input is the acceleration along the path, m/s^2
+  Speed = 1,         // input is the desired speed along the path, m/s, reached at max_acceleration
+};
+
+struct FollowSettings {
+  double max_speed = 1.5;         // m/s; the clamp the paper puts on the user's speed
+  double max_acceleration = 1.0;  // m/s^2; likewise, keeps the drone within tracking reach
+  double search_window = 2.0;     // m ahead of the previous closest point searched each step
+  double max_lead = 1.0;          // m the goal may run ahead of the closest point (so a lagging
+                                  // drone is waited for instead of left behind)
+};
+void validate(const FollowSettings& s);
+
+struct FollowGoal {
+  Vec3 position = Vec3::Zero();      // world frame, on the curve
+  Vec3 velocity = Vec3::Zero();      // m/s
+  Vec3 acceleration = Vec3::Zero();  // m/s^2 (tangential plus centripetal)
+  double closest_u = 0;              // arc length of the point closest to the drone
+  double goal_u = 0;                 // arc length of the goal
+  double speed = 0;                  // current speed along the path, after clamping
+  double length = 0;                 // total arc length
+  bool finished = false;             // goal at the end of the curve and stopped
+};
+
+class TimeFreeFollower {
+ public:
+  TimeFreeFollower(std::shared_ptr<const PiecewiseQuintic> curve, FollowSettings settings);
+
+  // dt > 0 (s); drone: its current position; input per mode, clamped to the settings.
+  FollowGoal step(double dt, const Vec3& drone, double input, FollowInput mode);
+  const FollowGoal& last() const { return goal_; }
+  const ArcLength& arc() const { return arc_; }
+
+ private:
+  double closest(const Vec3& drone) const;
+  std::shared_ptr<const PiecewiseQuintic> curve_;
+  ArcLength arc_;
+  FollowSettings s_;
+  FollowGoal goal_;
+};
+
+}  // namespace dronecine::trajectory

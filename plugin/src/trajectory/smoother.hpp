@@ -1,0 +1,66 @@
+#pragma once
+// Section 6.3: the C4 piecewise quintic through the planner's key points, with each interior
+// key point free inside its portal disk so as to minimise the integral of the squared jerk.
+//
+// Reduced formulation: for fixed segment durations the C4 spline is a linear function of the
+// key points (C4System), so the jerk integral is a quadratic form in them. Ipopt moves only
+// the key points: each free one is k_i = c_i + u_i e1_i + w_i e2_i, (e1, e2) an orthonormal
+// basis of the portal plane, which makes "in the portal plane" exact by construction; the
+// disk is the inequality u_i^2 + w_i^2 <= r_i^2. Continuity and the zero end velocity and
+// acceleration hold exactly for every iterate because the spline is re-solved, not
+// constrained. Gradient, Jacobian and Hessian are exact (the Hessian is constant plus the
+// constraints' diagonal).
+#include <string>
+#include <vector>
+
+#include "trajectory/feasibility.hpp"
+
+namespace dronecine::trajectory {
+
+struct Portal {
+  Vec3 centre = Vec3::Zero();
+  Vec3 normal = Vec3::UnitX();  // need not be unit; must be non-zero
+  double radius = 0;            // metres, >= 0; 0 pins the key point to the centre
+};
+
+enum class SmoothStatus {
+  Optimal = 0,       // Ipopt converged
+  Approximate = 1,   // iteration limit or "acceptable" stop: the best feasible iterate is returned
+  SolverFailed = 2,  // Ipopt failed: the curve through the planner's key points is returned
+  NotOptimised = 3,  // nothing to optimise (no free key point, or optimisation switched off)
+};
+const char* to_string(SmoothStatus s);
+
+struct SmoothSettings {
+  DynamicLimits limits;
+  TimeAllocation times;
+  bool optimise = true;
+  int max_iterations = 100;  // Ipopt iterations; the QCQP typically converges in 10-25
+  double tolerance = 1e-8;   // Ipopt's relative convergence tolerance (on the scaled problem)
+};
+
+struct SmoothResult {
+  PiecewiseQuintic curve;   // final, after re-timing
+  KeyMatrix keys;           // key points the curve passes through, (n+1) x 3
+  SmoothStatus status = SmoothStatus::NotOptimised;
+  std::string solver_message;        // Ipopt's return status when it ran
+  int iterations = 0;
+  std::vector<double> allocated_times;  // durations before re-timing
+  double jerk_interpolating = 0;     // jerk integral through the planner's points, allocated times
+  double jerk_optimised = 0;         // same with the optimised points (<= jerk_interpolating)
+  bool retimed = false;              // some segments were slowed to respect the limits
+  double slowdown = 1.0;             // final duration / allocated duration
+  SegmentPeaks peak;                 // sampled peak speed and acceleration of `curve`
+};
+
+// keys: >= 2 points. portals: empty (no freedom) or one per key point; the first and last are
+// ignored (the ends are fixed). An interior key point must lie in its portal disk.
+SmoothResult smooth(const std::vector<Vec3>& keys, const std::vector<Portal>& portals, const SmoothSettings& settings);
+
+// Checks settings and inputs, naming the bad one (also used by the C ABI before smoothing).
+void validate(const std::vector<Vec3>& keys, const std::vector<Portal>& portals, const SmoothSettings& settings);
+
+// Tolerance for "inside the portal": relative to the portal's scale, as the planner's floats.
+double portal_tolerance(const Portal& p);
+
+}  // namespace dronecine::trajectory

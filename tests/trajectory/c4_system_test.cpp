@@ -1,0 +1,102 @@
+// The closed-form C4 spline of section 6.3: continuity, interpolation, end conditions and the
+// jerk quadratic form.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "common/error.hpp"
+
+#include "sample_paths.hpp"
+#include "trajectory/c4_system.hpp"
+
+using namespace dronecine::trajectory;
+using dronecine::trajectory::paths::random_path;
+
+namespace {
+
+// 1e-6 relative, as the issue asks; the scale is the largest derivative seen at the joint.
+void expect_close_relative(const Vec3& a, const Vec3& b, const char* what, int joint, int order) {
+  const double scale = std::max({1.0, a.norm(), b.norm()});
+  EXPECT_LE((a - b).norm(), 1e-6 * scale) << what << " at joint " << joint << ", order " << order;
+}
+
+KeyMatrix keys_of(const std::vector<Vec3>& v) {
+  KeyMatrix K(static_cast<int>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) K.row(static_cast<int>(i)) = v[i].transpose();
+  return K;
+}
+
+std::vector<double> random_times(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> d(0.15, 4.0);
+  std::vector<double> T(static_cast<size_t>(n));
+  for (double& t : T) t = d(rng);
+  return T;
+}
+
+class C4Sweep : public ::testing::TestWithParam<std::tuple<int, unsigned>> {};
+
+TEST_P(C4Sweep, DerivativesZeroToFourMatchAtEveryJoint) {
+  const auto [n, seed] = GetParam();
+  const auto path = random_path(n, seed);
+  const C4System sys(random_times(n, seed + 1));
+  const auto curve = sys.interpolate(keys_of(path.keys));
+  for (int j = 1; j < n; ++j) {
+    const double Tl = curve.segment_durations()[static_cast<size_t>(j - 1)];
+    for (int order = 0; order <= 4; ++order)
+      expect_close_relative(curve.segment_evaluate(j - 1, Tl, order), curve.segment_evaluate(j, 0, order), "C4", j, order);
+  }
+}
+
+TEST_P(C4Sweep, PassesThroughKeyPointsAndStartsAndEndsAtRest) {
+  const auto [n, seed] = GetParam();
+  const auto path = random_path(n, seed);
+  const auto curve = C4System(random_times(n, seed + 2)).interpolate(keys_of(path.keys));
+  for (int j = 0; j <= n; ++j) EXPECT_LT((curve.joint(j) - path.keys[static_cast<size_t>(j)]).norm(), 1e-9);
+  for (int order = 1; order <= 2; ++order) {
+    EXPECT_LT(curve.evaluate(0, order).norm(), 1e-9) << "order " << order << " at the start";
+    EXPECT_LT(curve.evaluate(curve.duration(), order).norm(), 1e-7) << "order " << order << " at the end";
+  }
+}
+
+TEST_P(C4Sweep, QuadraticFormEqualsQuadratureOfSquaredJerk) {
+  const auto [n, seed] = GetParam();
+  const auto path = random_path(n, seed);
+  const C4System sys(random_times(n, seed + 3));
+  const auto curve = sys.interpolate(keys_of(path.keys));
+  // 3-point Gauss-Legendre is exact up to degree 5; |jerk|^2 has degree 4.
+  double quad = 0;
+  for (int i = 0; i < n; ++i) {
+    const double T = curve.segment_durations()[static_cast<size_t>(i)];
+    const int m = 8;
+    for (int k = 0; k < m; ++k) {
+      const double a = T * k / m, b = T * (k + 1) / m;
+      const auto f = [&](double s) { return curve.segment_evaluate(i, s, 3).squaredNorm(); };
+      const double h = 0.5 * (b - a), c = 0.5 * (a + b), x = std::sqrt(0.6);
+      quad += h * (5.0 / 9 * f(c - h * x) + 8.0 / 9 * f(c) + 5.0 / 9 * f(c + h * x));
+    }
+  }
+  EXPECT_NEAR(sys.jerk_integral(keys_of(path.keys)), quad, 1e-8 * std::max(1.0, quad));
+  EXPECT_NEAR(curve.jerk_integral(), quad, 1e-8 * std::max(1.0, quad));
+}
+
+INSTANTIATE_TEST_SUITE_P(Segments, C4Sweep,
+                         ::testing::Combine(::testing::Values(1, 2, 3, 7, 20, 60), ::testing::Values(1u, 7u, 42u)));
+
+TEST(C4System, RejectsNonPositiveDurations) {
+  EXPECT_THROW(C4System({1.0, 0.0}), dronecine::Error);
+  EXPECT_THROW(C4System({1.0, -2.0}), dronecine::Error);
+  EXPECT_THROW(C4System({NAN}), dronecine::Error);
+  EXPECT_THROW(C4System(std::vector<double>{}), dronecine::Error);
+}
+
+TEST(C4System, EnergyIsPositiveSemiDefiniteAndZeroOnConstants) {
+  const C4System sys(random_times(12, 5));
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(13);
+  EXPECT_LT((sys.energy() * ones).norm(), 1e-6 * sys.energy().norm());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(sys.energy());
+  EXPECT_GT(es.eigenvalues().minCoeff(), -1e-8 * es.eigenvalues().maxCoeff());
+}
+
+}  // namespace
