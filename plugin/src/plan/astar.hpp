@@ -1,0 +1,109 @@
+#pragma once
+// A* over an implicit graph with stamped per-search arrays, so a search allocates nothing once
+// the workspace has grown to the graph size. With a consistent heuristic the first time a
+// goal is popped its cost is optimal; with h = 0 this is Dijkstra.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <queue>
+#include <utility>
+#include <vector>
+
+namespace dronecine::plan {
+
+class SearchSpace {
+ public:
+  void reset(size_t n) {
+    if (mark_.size() < n) {
+      mark_.assign(n, 0);
+      g_.resize(n);
+      parent_.resize(n);
+      closed_.assign(n, 0);
+      stamp_ = 0;
+    }
+    if (++stamp_ == 0) {
+      std::fill(mark_.begin(), mark_.end(), 0);
+      stamp_ = 1;
+    }
+    heap_ = {};
+  }
+  bool seen(size_t i) const { return mark_[i] == stamp_; }
+  double g(size_t i) const { return seen(i) ? g_[i] : INFINITY; }
+  int64_t parent(size_t i) const { return parent_[i]; }
+  bool closed(size_t i) const { return seen(i) && closed_[i]; }
+
+  // Records a better cost for i and queues it with priority f.
+  bool relax(size_t i, double g, int64_t parent, double f) {
+    if (seen(i) && (closed_[i] || g_[i] <= g)) return false;
+    if (!seen(i)) {
+      mark_[i] = stamp_;
+      closed_[i] = 0;
+    }
+    g_[i] = g;
+    parent_[i] = parent;
+    heap_.push({f, static_cast<int64_t>(i)});
+    return true;
+  }
+  // Next open node with the lowest priority, or -1 when the open list is empty.
+  int64_t pop() {
+    while (!heap_.empty()) {
+      const int64_t i = heap_.top().second;
+      heap_.pop();
+      if (!closed_[i]) {
+        closed_[i] = 1;
+        return i;
+      }
+    }
+    return -1;
+  }
+
+ private:
+  using Item = std::pair<double, int64_t>;
+  std::vector<uint32_t> mark_;
+  std::vector<double> g_;
+  std::vector<int64_t> parent_;
+  std::vector<uint8_t> closed_;
+  uint32_t stamp_ = 0;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap_;
+};
+
+struct SearchOutcome {
+  int64_t goal = -1;  // the goal state reached, -1 if none
+  bool timeout = false;
+  int64_t expansions = 0;
+};
+
+// expand(u, relax) calls relax(v, edge_cost) for each successor; h(v, g) is the heuristic of
+// state v reached with cost g (the sketch planner's heuristic depends on g).
+template <typename IsGoal, typename Expand, typename Heuristic>
+SearchOutcome astar(SearchSpace& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
+                    Expand&& expand, Heuristic&& h, int64_t max_expansions) {
+  SearchOutcome out;
+  for (const auto& [s, g] : sources) ws.relax(s, g, -1, g + h(s, g));
+  for (int64_t u = ws.pop(); u >= 0; u = ws.pop()) {
+    if (is_goal(u)) {
+      out.goal = u;
+      return out;
+    }
+    if (++out.expansions > max_expansions) {
+      out.timeout = true;
+      return out;
+    }
+    const double gu = ws.g(u);
+    expand(u, [&](int64_t v, double cost) {
+      const double gv = gu + cost;
+      ws.relax(v, gv, u, gv + h(v, gv));
+    });
+  }
+  return out;
+}
+
+// State ids from a goal back to its source.
+inline std::vector<int64_t> trace_back(const SearchSpace& ws, int64_t goal) {
+  std::vector<int64_t> chain;
+  for (int64_t s = goal; s >= 0; s = ws.parent(s)) chain.push_back(s);
+  return {chain.rbegin(), chain.rend()};
+}
+
+}  // namespace dronecine::plan

@@ -1,0 +1,213 @@
+// Framing mode (paper 6.1): A* on the roadmap between two inserted configurations, with arc
+// length L = [1 + w_o O] D_tau, D_tau^2 = D_s^2 + D_h^2 in tau-space (alpha, phi, theta, z).
+// The heuristic D_tau(n, goal) is admissible and consistent: L >= D_tau for every arc and
+// D_tau is a metric. The Euclidean metric swaps D_tau for metres (Oskam et al. 2009).
+#include <cmath>
+
+#include "common/error.hpp"
+#include "plan/planner.hpp"
+#include "scene/scene.hpp"
+#include "toric/drone_toric_space.hpp"
+
+namespace dronecine::plan {
+
+using Vec4 = Eigen::Vector4d;
+
+namespace {
+
+constexpr double kTwoPi = 2 * geometry::kPi;
+
+// theta is periodic with period 2: theta = +1 and -1 are the same meridian behind A, so an
+// arc crossing it is short, not 2 long. Without this the chart's seam would be a wall.
+double theta_gap(double a, double b) {
+  const double d = std::abs(a - b);
+  return d > 1 ? 2 - d : d;
+}
+
+// tau-space of one plan: targets held static (the paper replans when they move).
+class TauSpace {
+ public:
+  TauSpace(const FramingRequest& r, const scene::Scene& sc, double drone_radius) : r_(r) {
+    // z_h - z_m: the highest and lowest drone centres the flight volume allows.
+    z_span_ = std::max(1e-6, sc.ceiling_z() - sc.floor_z() - 2 * drone_radius);
+    // One target: alpha is a radius in metres, normalised by the volume's diagonal instead of 2 pi.
+    alpha_scale_ = r.target_count == 2 ? kTwoPi : sc.bounds().size().norm();
+    two_ = {r.target_a, r.target_b, r.safety_distance};
+    one_ = {r.target_a, r.target_yaw, r.safety_distance};
+  }
+  // (alpha, phi, theta, z); NaN where the toric chart is undefined (e.g. on the line AB).
+  Vec4 at(const Vec3& p) const {
+    try {
+      const toric::DtsCoord c = r_.target_count == 2 ? toric::world_to_dts(two_, p) : toric::world_to_dts(one_, p);
+      return {c.alpha, c.phi, c.theta, p.z()};
+    } catch (const Error&) {
+      return Vec4::Constant(NAN);
+    }
+  }
+  double distance(const Vec4& a, const Vec4& b) const {
+    const double da = (a[0] - b[0]) / alpha_scale_, dp = (a[1] - b[1]) / kTwoPi, dt = theta_gap(a[2], b[2]) / kTwoPi;
+    const double dh = std::abs(a[3] - b[3]) / z_span_;
+    return std::sqrt(da * da + dp * dp + dt * dt + dh * dh);
+  }
+
+ private:
+  const FramingRequest& r_;
+  double z_span_ = 1, alpha_scale_ = kTwoPi;
+  toric::TwoTargets two_;
+  toric::OneTarget one_;
+};
+
+}  // namespace
+
+class FramingSearch {
+ public:
+  FramingSearch(Planner& pl, const PlanInputs& in, const FramingRequest& req)
+      : pl_(pl), in_(in), req_(req), n_(in.map.node_count()), tau_space_(req, in.scene, in.map.params().drone_radius) {
+    ta_ = in.map.nearest_sphere(req.target_a);
+    tb_ = req.target_count == 2 ? in.map.nearest_sphere(req.target_b) : ta_;
+  }
+
+  Path run() {
+    Path out;
+    auto& tags = in_.tags;
+    tags.update(in_.map, in_.scene.obstacles());
+    tags.tag_reachability(in_.map, req_.motion ? &*req_.motion : nullptr);
+    if (connect_endpoint(in_, req_.start, start_) == EndpointState::Collides) return status(out, PlanStatus::InvalidStart);
+    if (connect_endpoint(in_, req_.goal, goal_) == EndpointState::Collides) return status(out, PlanStatus::InvalidGoal);
+    direct_ = direct_link(in_, start_, goal_);
+    if (!direct_ && (start_.links.empty() || goal_.links.empty())) return status(out, PlanStatus::NoPath);
+    prepare();
+    const auto res = astar(
+        pl_.ws_, {{n_, 0.0}}, [&](int64_t u) { return u == n_ + 1; },
+        [&](int64_t u, auto&& relax) { expand(static_cast<int32_t>(u), relax); },
+        [&](int64_t v, double) { return heuristic(static_cast<int32_t>(v)); }, req_.max_expansions);
+    out.expansions = res.expansions;
+    if (res.timeout) return status(out, PlanStatus::Timeout);
+    if (res.goal < 0) return status(out, PlanStatus::NoPath);
+    for (int64_t s : trace_back(pl_.ws_, res.goal)) {
+      const auto id = static_cast<int32_t>(s);
+      out.nodes.push_back(id == n_ ? kStartNode : id == n_ + 1 ? kGoalNode : id);
+      out.points.push_back(position(id));
+    }
+    out.cost = pl_.ws_.g(res.goal);
+    out.length = polyline_length(out.points);
+    out.status = PlanStatus::Exact;
+    return out;
+  }
+
+ private:
+  static Path& status(Path& p, PlanStatus s) {
+    p.status = s;
+    return p;
+  }
+
+  void prepare() {
+    const size_t total = static_cast<size_t>(n_) + 2;
+    pl_.ws_.reset(total);
+    if (pl_.tau_mark_.size() < total) {
+      pl_.tau_.resize(total);
+      pl_.tau_mark_.assign(total, 0);
+      pl_.goal_mark_.assign(total, 0);
+      pl_.goal_link_.resize(total);
+      pl_.goal_link_sphere_.resize(total);
+    }
+    ++pl_.tau_stamp_;
+    ++pl_.goal_stamp_;
+    for (const Link& l : goal_.links) {
+      pl_.goal_mark_[l.node] = pl_.goal_stamp_;
+      pl_.goal_link_[l.node] = l.length;
+      pl_.goal_link_sphere_[l.node] = l.sphere;
+    }
+    if (req_.metric == Metric::Tau) tau_goal_ = tau(n_ + 1);
+  }
+
+  Vec3 position(int32_t id) const {
+    return id == n_ ? req_.start : id == n_ + 1 ? req_.goal : in_.map.portals()[id].centre;
+  }
+
+  const Vec4& tau(int32_t id) {
+    if (pl_.tau_mark_[id] != pl_.tau_stamp_) {
+      pl_.tau_[id] = tau_space_.at(position(id));
+      pl_.tau_mark_[id] = pl_.tau_stamp_;
+    }
+    return pl_.tau_[id];
+  }
+
+  // O(i, j) of the paper: how much the targets are hidden from the sphere holding the arc.
+  double occlusion(int32_t sphere) const {
+    if (sphere < 0) return 1.0;
+    return 1.0 - 0.5 * (in_.map.visibility(sphere, ta_) + in_.map.visibility(sphere, tb_));
+  }
+
+  double arc(int32_t i, int32_t j, int32_t sphere, double metres) {
+    const double w = 1.0 + req_.occlusion_weight * occlusion(sphere);
+    if (req_.metric == Metric::Euclidean) return w * metres;
+    return w * tau_space_.distance(tau(i), tau(j));
+  }
+
+  double heuristic(int32_t v) {
+    if (req_.metric == Metric::Euclidean) return (position(v) - req_.goal).norm();
+    const double d = tau_space_.distance(tau(v), tau_goal_);
+    return std::isfinite(d) ? d : 0.0;
+  }
+
+  template <typename Relax>
+  void relax_arc(Relax& relax, int32_t i, int32_t j, int32_t sphere, double metres) {
+    const double c = arc(i, j, sphere, metres);
+    if (std::isfinite(c)) relax(j, c);
+  }
+
+  template <typename Relax>
+  void expand(int32_t u, Relax& relax) {
+    const auto& map = in_.map;
+    const int32_t goal = n_ + 1;
+    if (u == n_) {
+      for (const Link& l : start_.links) relax_arc(relax, u, l.node, l.sphere >= 0 ? l.sphere : start_.occlusion_sphere, l.length);
+      if (direct_) relax_arc(relax, u, goal, start_.spheres.front(), (req_.goal - req_.start).norm());
+      return;
+    }
+    const auto& obstacles = in_.scene.obstacles();
+    for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
+      if (in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e)) relax_arc(relax, u, e->to, e->sphere, e->length);
+    if (pl_.goal_mark_[u] == pl_.goal_stamp_) {
+      const int32_t s = pl_.goal_link_sphere_[u];
+      relax_arc(relax, u, goal, s >= 0 ? s : goal_.occlusion_sphere, pl_.goal_link_[u]);
+    }
+  }
+
+  Planner& pl_;
+  const PlanInputs& in_;
+  const FramingRequest& req_;
+  const int32_t n_;
+  TauSpace tau_space_;
+  int32_t ta_ = -1, tb_ = -1;
+  Endpoint start_, goal_;
+  bool direct_ = false;
+  Vec4 tau_goal_ = Vec4::Zero();
+};
+
+void check_request(const FramingRequest& r) {
+  if (!geometry::finite(r.start)) fail(Status::InvalidArgument, "request start is not finite");
+  if (!geometry::finite(r.goal)) fail(Status::InvalidArgument, "request goal is not finite");
+  if (r.metric != Metric::Tau && r.metric != Metric::Euclidean)
+    fail(Status::InvalidArgument, "request metric must be 0 (tau) or 1 (euclidean), got ", static_cast<int>(r.metric));
+  if (r.target_count != 1 && r.target_count != 2)
+    fail(Status::InvalidArgument, "request target_count must be 1 or 2, got ", r.target_count);
+  if (!geometry::finite(r.target_a) || !geometry::finite(r.target_b) || !std::isfinite(r.target_yaw))
+    fail(Status::InvalidArgument, "request targets are not finite");
+  if (r.target_count == 2 && (r.target_a - r.target_b).norm() < 1e-6)
+    fail(Status::Degenerate, "request target_a and target_b coincide: the Drone Toric Space needs two distinct targets");
+  if (!(std::isfinite(r.safety_distance) && r.safety_distance > 0))
+    fail(Status::InvalidArgument, "request safety_distance must be > 0, got ", r.safety_distance);
+  if (!(r.occlusion_weight >= 0 && r.occlusion_weight <= 1))
+    fail(Status::InvalidArgument, "request occlusion_weight must be in [0, 1], got ", r.occlusion_weight);
+  if (r.max_expansions < 1) fail(Status::InvalidArgument, "request max_expansions must be >= 1, got ", r.max_expansions);
+  if (r.motion) roadmap::check_motion(*r.motion);
+}
+
+Path Planner::plan_framing(const PlanInputs& in, const FramingRequest& req) {
+  check_request(req);
+  return FramingSearch(*this, in, req).run();
+}
+
+}  // namespace dronecine::plan

@@ -1,0 +1,173 @@
+// Sketch mode (paper 6.2): A* over virtual nodes (n, m), n a roadmap node and m an index of
+// the resampled sketch S. (n1, m1) precedes (n2, m2) iff n1, n2 are adjacent and
+// m1 < m2 <= m1 + W. Cost c(v_s) = c(v_b) + (m_s - m_b) |S[m_s] - n_s|, heuristic
+// h(v_s) = c(v_s) / m_s (the average distance error), exactly as the paper states. Indices only
+// grow, so a self-intersecting sketch is followed loop by loop instead of short-circuited.
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "plan/planner.hpp"
+#include "scene/scene.hpp"
+
+namespace dronecine::plan {
+namespace {
+
+// Virtual nodes are stored densely (node x index); past this the sketch must be resampled coarser.
+constexpr int64_t kMaxVirtualNodes = 64ll << 20;
+// Approximate starts: portals of this many spheres nearest the unreachable sketch start.
+constexpr int kSeedSpheres = 4;
+
+}  // namespace
+
+std::vector<Vec3> resample_sketch(const std::vector<Vec3>& sketch, double step) {
+  std::vector<Vec3> out{sketch.front()};
+  double carry = 0;  // distance walked since the last emitted point
+  for (size_t i = 1; i < sketch.size(); ++i) {
+    const Vec3 a = sketch[i - 1], d = sketch[i] - a;
+    const double len = d.norm();
+    double t = step - carry;
+    for (; t < len; t += step) out.push_back(a + d * (t / len));
+    carry = len - (t - step);
+  }
+  if ((out.back() - sketch.back()).norm() > 1e-9 * step) out.push_back(sketch.back());
+  return out;
+}
+
+void check_request(const SketchRequest& r) {
+  if (!(std::isfinite(r.resample_step) && r.resample_step > 0))
+    fail(Status::InvalidArgument, "sketch resample_step must be > 0, got ", r.resample_step);
+  if (r.window < 1 || r.window > 1000) fail(Status::InvalidArgument, "sketch window must be in 1..1000, got ", r.window);
+  if (r.max_expansions < 1) fail(Status::InvalidArgument, "sketch max_expansions must be >= 1, got ", r.max_expansions);
+  if (r.motion) roadmap::check_motion(*r.motion);
+}
+
+class SketchSearch {
+ public:
+  SketchSearch(Planner& pl, const PlanInputs& in, std::vector<Vec3> s, const SketchRequest& req)
+      : pl_(pl), in_(in), req_(req), s_(std::move(s)), n_(in.map.node_count()), m_(static_cast<int64_t>(s_.size())) {}
+
+  Path run() {
+    Path out;
+    in_.tags.update(in_.map, in_.scene.obstacles());
+    in_.tags.tag_reachability(in_.map, req_.motion ? &*req_.motion : nullptr);
+    bool exact = connect_endpoint(in_, s_.front(), start_) == EndpointState::Ok;
+    has_goal_ = connect_endpoint(in_, s_.back(), goal_) == EndpointState::Ok;
+    exact = exact && has_goal_;
+    pl_.ws_.reset(static_cast<size_t>((n_ + 2) * m_));
+    mark_goal_links();
+    const auto sources = seeds();
+    if (sources.empty()) return status(out, PlanStatus::NoPath);
+    const auto res = astar(
+        pl_.ws_, sources, [&](int64_t v) { return v % m_ == m_ - 1; },
+        [&](int64_t v, auto&& relax) { expand(v, relax); },
+        [&](int64_t v, double g) { return v % m_ == 0 ? 0.0 : g / static_cast<double>(v % m_); }, req_.max_expansions);
+    out.expansions = res.expansions;
+    if (res.timeout) return status(out, PlanStatus::Timeout);
+    if (res.goal < 0) return status(out, PlanStatus::NoPath);
+    for (int64_t v : trace_back(pl_.ws_, res.goal)) {
+      const auto id = static_cast<int32_t>(v / m_);
+      out.nodes.push_back(id == n_ ? kStartNode : id == n_ + 1 ? kGoalNode : id);
+      out.points.push_back(position(id));
+      out.sketch_index.push_back(static_cast<int32_t>(v % m_));
+    }
+    out.cost = pl_.ws_.g(res.goal);
+    out.length = polyline_length(out.points);
+    out.status = exact && out.nodes.front() == kStartNode && out.nodes.back() == kGoalNode ? PlanStatus::Exact
+                                                                                          : PlanStatus::Approximate;
+    return out;
+  }
+
+ private:
+  static Path& status(Path& p, PlanStatus s) {
+    p.status = s;
+    return p;
+  }
+
+  Vec3 position(int32_t id) const {
+    return id == n_ ? start_.p : id == n_ + 1 ? goal_.p : in_.map.portals()[id].centre;
+  }
+
+  void mark_goal_links() {
+    const size_t total = static_cast<size_t>(n_) + 2;
+    if (pl_.goal_mark_.size() < total) {
+      pl_.goal_mark_.assign(total, 0);
+      pl_.goal_link_.resize(total);
+      pl_.goal_link_sphere_.resize(total);
+    }
+    ++pl_.goal_stamp_;
+    if (!has_goal_) return;
+    for (const Link& l : goal_.links) pl_.goal_mark_[l.node] = pl_.goal_stamp_;
+  }
+
+  std::vector<std::pair<int64_t, double>> seeds() {
+    if (!start_.links.empty()) return {{static_cast<int64_t>(n_) * m_, 0.0}};
+    // The sketch starts in an obstacle or off the roadmap: start from the nearest usable portals.
+    std::vector<std::pair<double, int32_t>> by_dist;
+    for (size_t i = 0; i < in_.map.spheres().size(); ++i)
+      by_dist.push_back({(s_.front() - in_.map.spheres()[i].centre).norm() - in_.map.spheres()[i].radius,
+                         static_cast<int32_t>(i)});
+    const int k = std::min<int>(kSeedSpheres, static_cast<int>(by_dist.size()));
+    std::partial_sort(by_dist.begin(), by_dist.begin() + k, by_dist.end());
+    std::vector<std::pair<int64_t, double>> out;
+    for (int i = 0; i < k; ++i)
+      for (const int32_t* q = in_.map.portals_begin(by_dist[i].second); q != in_.map.portals_end(by_dist[i].second); ++q)
+        if (in_.tags.node_ok(*q)) out.push_back({static_cast<int64_t>(*q) * m_, (position(*q) - s_.front()).norm()});
+    return out;
+  }
+
+  // Successor (to, m_s) for every m_s in the window.
+  template <typename Relax>
+  void window(Relax& relax, int32_t to, int64_t mb) {
+    const Vec3 p = position(to);
+    const int64_t hi = std::min<int64_t>(m_ - 1, mb + req_.window);
+    for (int64_t ms = mb + 1; ms <= hi; ++ms) relax(static_cast<int64_t>(to) * m_ + ms, (ms - mb) * (s_[ms] - p).norm());
+  }
+
+  template <typename Relax>
+  void expand(int64_t v, Relax& relax) {
+    const auto u = static_cast<int32_t>(v / m_);
+    const int64_t mb = v % m_;
+    if (u == n_ + 1) return;
+    if (u == n_) {
+      for (const Link& l : start_.links) window(relax, l.node, mb);
+      if (has_goal_ && direct_link(in_, start_, goal_) && mb + req_.window >= m_ - 1) window_goal(relax, mb);
+      return;
+    }
+    const auto& map = in_.map;
+    const auto& obstacles = in_.scene.obstacles();
+    for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
+      if (in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e)) window(relax, e->to, mb);
+    if (has_goal_ && pl_.goal_mark_[u] == pl_.goal_stamp_ && mb + req_.window >= m_ - 1) window_goal(relax, mb);
+  }
+
+  // The inserted goal only exists at the last sketch index.
+  template <typename Relax>
+  void window_goal(Relax& relax, int64_t mb) {
+    relax(static_cast<int64_t>(n_ + 1) * m_ + (m_ - 1), (m_ - 1 - mb) * (s_.back() - goal_.p).norm());
+  }
+
+  Planner& pl_;
+  const PlanInputs& in_;
+  const SketchRequest& req_;
+  std::vector<Vec3> s_;
+  const int32_t n_;
+  const int64_t m_;
+  Endpoint start_, goal_;
+  bool has_goal_ = false;
+};
+
+Path Planner::plan_sketch(const PlanInputs& in, const std::vector<Vec3>& sketch, const SketchRequest& req) {
+  check_request(req);
+  if (sketch.size() < 2) fail(Status::InvalidArgument, "sketch needs at least 2 points, got ", sketch.size());
+  for (size_t i = 0; i < sketch.size(); ++i)
+    if (!geometry::finite(sketch[i])) fail(Status::InvalidArgument, "sketch point ", i, " is not finite");
+  if (polyline_length(sketch) < 1e-9) fail(Status::Degenerate, "sketch has zero length (all points coincide)");
+  auto s = resample_sketch(sketch, req.resample_step);
+  if ((static_cast<int64_t>(in.map.node_count()) + 2) * static_cast<int64_t>(s.size()) > kMaxVirtualNodes)
+    fail(Status::InvalidArgument, "sketch resampled to ", s.size(), " points is too long for ", in.map.node_count(),
+         " roadmap nodes: raise resample_step (", req.resample_step, " m)");
+  return SketchSearch(*this, in, std::move(s), req).run();
+}
+
+}  // namespace dronecine::plan

@@ -1,0 +1,172 @@
+#include "roadmap/roadmap_cache.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "common/error.hpp"
+#include "common/hash.hpp"
+#include "scene/scene.hpp"
+
+namespace dronecine::roadmap {
+namespace {
+
+constexpr char kMagic[8] = {'D', 'C', 'R', 'M', 'A', 'P', '\0', '\1'};
+
+struct Header {
+  char magic[8];
+  uint32_t version;
+  uint32_t reserved;
+  uint64_t scene_hash;
+  uint64_t params_hash;
+  uint64_t payload_bytes;
+  uint64_t payload_checksum;
+};
+static_assert(sizeof(Header) == 48, "cache header layout");
+
+template <typename T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+std::string payload_of(const Roadmap& map) {
+  std::string out;
+  const auto n = static_cast<uint32_t>(map.spheres().size());
+  put(out, n);
+  for (const Sphere& s : map.spheres()) {
+    put(out, s.centre.x());
+    put(out, s.centre.y());
+    put(out, s.centre.z());
+    put(out, s.radius);
+  }
+  out.append(reinterpret_cast<const char*>(map.visibility_matrix().data()), map.visibility_matrix().size());
+  return out;
+}
+
+uint64_t checksum(const char* data, size_t n) {
+  common::Fnv1a h;
+  h.add_bytes(data, n);
+  return h.value();
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(Status::Io, "cannot open roadmap cache '", path, "'");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+template <typename T>
+T take(const std::string& buf, size_t& at, const std::string& path) {
+  if (at + sizeof(T) > buf.size()) fail(Status::BadFormat, "roadmap cache '", path, "' is truncated");
+  T v;
+  std::memcpy(&v, buf.data() + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
+
+void check_header(const Header& h, const std::string& path, uint64_t scene_hash, uint64_t phash, size_t payload) {
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    fail(Status::BadFormat, "'", path, "' is not a dronecine roadmap cache (bad magic)");
+  if (h.version != kCacheVersion)
+    fail(Status::BadFormat, "roadmap cache '", path, "' has format version ", h.version, ", this library reads ",
+         kCacheVersion);
+  if (h.scene_hash != scene_hash)
+    fail(Status::BadFormat, "roadmap cache '", path, "' is stale: built for scene hash ", std::hex, h.scene_hash,
+         ", the loaded scene has ", scene_hash);
+  if (h.params_hash != phash)
+    fail(Status::BadFormat, "roadmap cache '", path, "' was built with other roadmap settings");
+  if (h.payload_bytes != payload)
+    fail(Status::BadFormat, "roadmap cache '", path, "' is truncated or padded: header says ", h.payload_bytes,
+         " payload bytes, file has ", payload);
+}
+
+std::vector<Sphere> parse_spheres(const std::string& buf, size_t& at, uint32_t n, const std::string& path) {
+  std::vector<Sphere> spheres(n);
+  for (auto& s : spheres) {
+    double v[4];
+    for (double& x : v) x = take<double>(buf, at, path);
+    s = {Vec3(v[0], v[1], v[2]), v[3]};
+    if (!(geometry::finite(s.centre) && std::isfinite(s.radius) && s.radius > 0))
+      fail(Status::BadFormat, "roadmap cache '", path, "' holds an invalid sphere");
+  }
+  return spheres;
+}
+
+}  // namespace
+
+void save_roadmap(const Roadmap& map, const std::string& path) {
+  const std::string payload = payload_of(map);
+  Header h{};
+  std::memcpy(h.magic, kMagic, sizeof kMagic);
+  h.version = kCacheVersion;
+  h.scene_hash = map.scene_hash();
+  h.params_hash = params_hash(map.params());
+  h.payload_bytes = payload.size();
+  h.payload_checksum = checksum(payload.data(), payload.size());
+  // Write aside and rename, so a crash mid-write never leaves a half cache under the real name.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail(Status::Io, "cannot write roadmap cache '", tmp, "'");
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+    if (!out) fail(Status::Io, "writing roadmap cache '", tmp, "' failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) fail(Status::Io, "cannot rename '", tmp, "' to '", path, "': ", ec.message());
+}
+
+Roadmap load_roadmap(const std::string& path, uint64_t scene_hash, const BuildParams& params,
+                     const geometry::Aabb& bounds) {
+  const std::string buf = read_all(path);
+  if (buf.size() < sizeof(Header)) fail(Status::BadFormat, "roadmap cache '", path, "' is shorter than its header");
+  Header h;
+  std::memcpy(&h, buf.data(), sizeof h);
+  check_header(h, path, scene_hash, params_hash(params), buf.size() - sizeof h);
+  if (checksum(buf.data() + sizeof h, buf.size() - sizeof h) != h.payload_checksum)
+    fail(Status::BadFormat, "roadmap cache '", path, "' is corrupt (payload checksum mismatch)");
+  size_t at = sizeof h;
+  const auto n = take<uint32_t>(buf, at, path);
+  if (n == 0 || n > static_cast<uint32_t>(params.max_spheres))
+    fail(Status::BadFormat, "roadmap cache '", path, "' has ", n, " spheres");
+  auto spheres = parse_spheres(buf, at, n, path);
+  const size_t vis_bytes = static_cast<size_t>(n) * n;
+  if (buf.size() - at != vis_bytes)
+    fail(Status::BadFormat, "roadmap cache '", path, "' has ", buf.size() - at, " visibility bytes, expected ", vis_bytes);
+  std::vector<uint8_t> vis(buf.begin() + static_cast<std::ptrdiff_t>(at), buf.end());
+  return Roadmap(params, scene_hash, bounds, std::move(spheres), std::move(vis));
+}
+
+CachedBuild load_or_build(const scene::Scene& scene, const BuildParams& params, const std::string& path,
+                          const ProgressFn& progress) {
+  check_params(params);
+  CachedBuild out;
+  std::string reason;
+  if (!path.empty() && std::filesystem::exists(path)) {
+    try {
+      out.map = load_roadmap(path, scene.content_hash(), params, scene.bounds());
+      out.outcome = CacheOutcome::Loaded;
+      out.message = "loaded roadmap cache '" + path + "'";
+      return out;
+    } catch (const Error& e) {
+      if (e.status() != Status::BadFormat && e.status() != Status::Io) throw;
+      reason = e.what();
+    }
+  }
+  out.map = build_roadmap(scene, params, progress);
+  if (path.empty()) {
+    out.message = "built roadmap (no cache file given)";
+    return out;
+  }
+  save_roadmap(out.map, path);
+  out.outcome = reason.empty() ? CacheOutcome::BuiltAndSaved : CacheOutcome::RejectedAndRebuilt;
+  out.message = reason.empty() ? "no roadmap cache at '" + path + "': built and saved it"
+                               : reason + "; rebuilt the roadmap and replaced the cache";
+  return out;
+}
+
+}  // namespace dronecine::roadmap

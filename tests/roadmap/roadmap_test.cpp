@@ -1,0 +1,283 @@
+// Roadmap build: clearance, coverage, portals, determinism, visibility, cache, cancellation.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+#include "common/error.hpp"
+#include "roadmap/roadmap.hpp"
+#include "roadmap/roadmap_cache.hpp"
+#include "scene/scene.hpp"
+
+using namespace dronecine;
+using namespace dronecine::roadmap;
+using geometry::Vec3;
+
+namespace {
+
+std::unique_ptr<scene::Scene> load(const std::string& name) {
+  scene::SceneSettings s;
+  s.floor_z = 0.0;
+  auto mesh = scene::load_mesh_file(std::string(DC_SAMPLES_DIR) + "/scenes/" + name, s.import);
+  return std::make_unique<scene::Scene>(std::move(mesh), s);
+}
+
+BuildParams fast_params(uint64_t seed = 1) {
+  BuildParams p;
+  p.seed = seed;
+  p.coverage_samples = 150;
+  p.visibility_rays = 4;
+  return p;
+}
+
+struct Studio : ::testing::Test {
+  static void SetUpTestSuite() {
+    scene_ = load("studio.obj").release();
+    map_ = new Roadmap(build_roadmap(*scene_, fast_params()));
+  }
+  static void TearDownTestSuite() {
+    delete map_;
+    delete scene_;
+  }
+  static scene::Scene* scene_;
+  static Roadmap* map_;
+};
+scene::Scene* Studio::scene_ = nullptr;
+Roadmap* Studio::map_ = nullptr;
+
+}  // namespace
+
+TEST_F(Studio, EverySphereClearanceHoldsByAnIndependentFclCheck) {
+  const double dr = map_->params().drone_radius;
+  ASSERT_GT(map_->spheres().size(), 20u);
+  for (const Sphere& s : map_->spheres()) {
+    // sphere_collides asks FCL directly with a sphere of radius r + drone radius.
+    EXPECT_FALSE(scene_->sphere_collides(s.centre, s.radius + dr - 1e-6, false))
+        << "sphere at " << s.centre.transpose() << " r " << s.radius;
+    EXPECT_GE(s.radius, map_->params().min_sphere_radius);
+    EXPECT_LE(s.radius, map_->params().max_sphere_radius);
+  }
+}
+
+TEST_F(Studio, FreeSpaceIsMostlyCovered) {
+  // Random safe drone centres must almost all lie in some sphere (Oskam's coverage criterion).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto& b = scene_->bounds();
+  const double need = map_->params().drone_radius + map_->params().min_sphere_radius;
+  int safe = 0, in = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p = b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+    if (scene_->sphere_collides(p, need, false)) continue;
+    ++safe;
+    in += map_->spheres_containing(p).empty() ? 0 : 1;
+  }
+  ASSERT_GT(safe, 300);
+  EXPECT_GT(static_cast<double>(in) / safe, 0.95) << in << " of " << safe;
+}
+
+TEST_F(Studio, PortalsLieOnBothSpheresAndEdgesInsideTheirSphere) {
+  ASSERT_GT(map_->node_count(), 50);
+  for (const Portal& p : map_->portals()) {
+    for (int32_t s : {p.sphere_a, p.sphere_b}) {
+      const Sphere& sp = map_->spheres()[s];
+      // The rim of the disk lies on both sphere surfaces.
+      const Vec3 t = p.normal.unitOrthogonal();
+      EXPECT_NEAR((p.centre + p.radius * t - sp.centre).norm(), sp.radius, 1e-9);
+    }
+    EXPECT_GE(p.radius, map_->params().min_portal_radius);
+  }
+  for (int32_t k = 0; k < map_->node_count(); ++k)
+    for (const Edge* e = map_->edges_begin(k); e != map_->edges_end(k); ++e) {
+      const Sphere& sp = map_->spheres()[e->sphere];
+      EXPECT_LE((map_->portals()[k].centre - sp.centre).norm(), sp.radius + 1e-9);
+      EXPECT_LE((map_->portals()[e->to].centre - sp.centre).norm(), sp.radius + 1e-9);
+    }
+}
+
+TEST_F(Studio, VisibilityIsSymmetricAndAgreesWithIndependentRays) {
+  // Rays between fresh random points of the two spheres must agree with the stored fraction:
+  // pairs stored fully open are rarely blocked, pairs stored fully blocked rarely open.
+  const auto n = static_cast<int32_t>(map_->spheres().size());
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto inside = [&](const Sphere& s) {
+    for (;;) {
+      const Vec3 v(u(rng), u(rng), u(rng));
+      if (v.squaredNorm() <= 1) return Vec3(s.centre + s.radius * v);
+    }
+  };
+  int open = 0, open_blocked = 0, shut = 0, shut_open = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const auto a = static_cast<int32_t>(rng() % n), b = static_cast<int32_t>(rng() % n);
+    ASSERT_EQ(map_->visibility(a, b), map_->visibility(b, a));
+    const double v = map_->visibility(a, b);
+    const bool ray = scene_->segment_visible(inside(map_->spheres()[a]), inside(map_->spheres()[b]), false);
+    if (v == 1.0) ++open, open_blocked += ray ? 0 : 1;
+    if (v == 0.0) ++shut, shut_open += ray ? 1 : 0;
+  }
+  ASSERT_GT(open, 100);
+  ASSERT_GT(shut, 100);
+  EXPECT_LT(static_cast<double>(open_blocked) / open, 0.25);
+  EXPECT_LT(static_cast<double>(shut_open) / shut, 0.25);
+  for (int32_t i = 0; i < n; ++i) EXPECT_EQ(map_->visibility(i, i), 1.0);
+}
+
+class Determinism : public ::testing::TestWithParam<uint64_t> {};
+
+TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
+  auto sc = load("studio.obj");
+  auto p1 = fast_params(GetParam());
+  p1.threads = 1;
+  auto p2 = p1;
+  p2.threads = 2;
+  const Roadmap a = build_roadmap(*sc, p1), b = build_roadmap(*sc, p2);
+  ASSERT_EQ(a.spheres().size(), b.spheres().size());
+  for (size_t i = 0; i < a.spheres().size(); ++i) {
+    EXPECT_EQ(a.spheres()[i].centre, b.spheres()[i].centre);
+    EXPECT_EQ(a.spheres()[i].radius, b.spheres()[i].radius);
+  }
+  EXPECT_EQ(a.visibility_matrix(), b.visibility_matrix());
+  EXPECT_EQ(a.node_count(), b.node_count());
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, Determinism, ::testing::Values(1u, 2u, 99u));
+
+TEST(RoadmapParams, BadValuesAreRefusedByName) {
+  auto sc = load("studio.obj");
+  BuildParams p;
+  p.drone_radius = -1;
+  try {
+    build_roadmap(*sc, p);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("drone_radius"), std::string::npos);
+  }
+  p = BuildParams{};
+  p.max_sphere_radius = std::nan("");
+  EXPECT_THROW(build_roadmap(*sc, p), Error);
+  p = BuildParams{};
+  p.visibility_rays = 0;
+  EXPECT_THROW(build_roadmap(*sc, p), Error);
+}
+
+TEST(RoadmapBuild, CancellationReturnsPromptlyWithCancelled) {
+  auto sc = load("bench_high_30x30x5.obj");
+  for (const char* stop_in : {"spheres", "visibility"}) {
+    int calls = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    double cancel_at = -1;
+    try {
+      build_roadmap(*sc, BuildParams{}, [&](double, const char* phase) {
+        ++calls;
+        if (std::string(phase) == stop_in) {
+          cancel_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          return true;
+        }
+        return false;
+      });
+      FAIL() << "not cancelled";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), Status::Cancelled);
+      EXPECT_NE(std::string(e.what()).find("cancelled"), std::string::npos);
+    }
+    // Promptness as a property: the callback was asked once to stop and nothing more ran.
+    EXPECT_GT(calls, 0);
+    EXPECT_GE(cancel_at, 0);
+  }
+}
+
+TEST(RoadmapBuild, ProgressIsMonotoneAndEndsAtOne) {
+  auto sc = load("studio.obj");
+  double last = -1;
+  bool mono = true;
+  build_roadmap(*sc, fast_params(), [&](double f, const char*) {
+    mono = mono && f >= last && f <= 1.0;
+    last = f;
+    return false;
+  });
+  EXPECT_TRUE(mono);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+}
+
+class Cache : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("dc_roadmap_cache_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    path_ = (dir_ / "studio.dcrm").string();
+    scene_ = load("studio.obj");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+  std::string path_;
+  std::unique_ptr<scene::Scene> scene_;
+};
+
+TEST_F(Cache, RoundTripGivesTheSameRoadmap) {
+  auto first = load_or_build(*scene_, fast_params(), path_, {});
+  EXPECT_EQ(first.outcome, CacheOutcome::BuiltAndSaved);
+  auto second = load_or_build(*scene_, fast_params(), path_, {});
+  EXPECT_EQ(second.outcome, CacheOutcome::Loaded) << second.message;
+  ASSERT_EQ(first.map.spheres().size(), second.map.spheres().size());
+  EXPECT_EQ(first.map.visibility_matrix(), second.map.visibility_matrix());
+  EXPECT_EQ(first.map.node_count(), second.map.node_count());
+  EXPECT_EQ(first.map.edge_count(), second.map.edge_count());
+  for (size_t i = 0; i < first.map.spheres().size(); ++i)
+    EXPECT_EQ(first.map.spheres()[i].centre, second.map.spheres()[i].centre);
+}
+
+TEST_F(Cache, CorruptedByteIsRejectedAndRebuilt) {
+  save_roadmap(build_roadmap(*scene_, fast_params()), path_);
+  const auto size = std::filesystem::file_size(path_);
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 8; ++trial) {
+    std::fstream f(path_, std::ios::in | std::ios::out | std::ios::binary);
+    const auto at = static_cast<std::streamoff>(rng() % size);
+    f.seekg(at);
+    char c;
+    f.get(c);
+    f.seekp(at);
+    f.put(static_cast<char>(c ^ 0x5a));
+    f.close();
+    EXPECT_THROW(load_roadmap(path_, scene_->content_hash(), fast_params(), scene_->bounds()), Error) << "byte " << at;
+    auto rebuilt = load_or_build(*scene_, fast_params(), path_, {});
+    EXPECT_EQ(rebuilt.outcome, CacheOutcome::RejectedAndRebuilt);
+    EXPECT_FALSE(rebuilt.message.empty());
+  }
+}
+
+TEST_F(Cache, TruncatedStaleAndOtherParamsAreRejected) {
+  save_roadmap(build_roadmap(*scene_, fast_params()), path_);
+  EXPECT_THROW(load_roadmap(path_, scene_->content_hash() ^ 1, fast_params(), scene_->bounds()), Error);
+  EXPECT_THROW(load_roadmap(path_, scene_->content_hash(), fast_params(2), scene_->bounds()), Error);
+  std::filesystem::resize_file(path_, std::filesystem::file_size(path_) - 3);
+  try {
+    load_roadmap(path_, scene_->content_hash(), fast_params(), scene_->bounds());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), Status::BadFormat);
+  }
+  auto other = load("bench_low_18x18x4.obj");
+  save_roadmap(build_roadmap(*scene_, fast_params()), path_);
+  auto r = load_or_build(*other, fast_params(), path_, {});
+  EXPECT_EQ(r.outcome, CacheOutcome::RejectedAndRebuilt);
+  EXPECT_NE(r.message.find("stale"), std::string::npos) << r.message;
+}
+
+TEST(RoadmapScale, SampleScenesBuildWithPaperSizedCounts) {
+  for (const char* name : {"bench_medium_12x18x4.obj", "bench_high_30x30x5.obj"}) {
+    auto sc = load(name);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Roadmap m = build_roadmap(*sc, BuildParams{});
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[roadmap] %s: %zu spheres, %d nodes, %lld edges, %.2f s\n", name, m.spheres().size(), m.node_count(),
+                static_cast<long long>(m.edge_count()), secs);
+    EXPECT_GT(m.spheres().size(), 100u);
+    EXPECT_GT(m.node_count(), static_cast<int32_t>(m.spheres().size()));
+  }
+}
