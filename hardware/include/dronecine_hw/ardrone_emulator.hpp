@@ -1,0 +1,107 @@
+#pragma once
+// A UDP AR.Drone 2.0: reads AT commands on its AT port, streams navdata from its navdata port
+// to whoever sent the last datagram there, and flies an Airframe. tick(now)-driven, no threads.
+// Several run at once on distinct 127.0.0.1 port pairs (real drones differ by IP instead).
+//
+// Firmware behaviour it reproduces: sequence numbers must increase (1 resets); navdata is
+// bootstrap (header only) until AT*CONFIG general:navdata_demo TRUE, then the ack bit is set
+// until AT*CTRL=<seq>,5,0; the COM watchdog bit is set after `watchdog_after` without
+// commands, makes the drone hover and is cleared only by AT*COMWDG; after `com_lost_after`
+// without commands an airborne drone lands; the REF emergency bit toggles emergency on its
+// rising edge (cutting the motors in flight).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dronecine_hw/airframe.hpp"
+#include "dronecine_hw/at_commands.hpp"
+#include "dronecine_hw/navdata.hpp"
+#include "dronecine_hw/udp_socket.hpp"
+
+namespace dronecine::hw {
+
+struct EmulatorConfig {
+  std::string bind_ip = "127.0.0.1";
+  uint16_t at_port = 0;        // 0: any free port (read it back with at_port())
+  uint16_t navdata_port = 0;
+  double navdata_period = 1.0 / 15;  // navdata_demo streams at 15 Hz on the real drone
+  double watchdog_after = 0.25;
+  double com_lost_after = 2.0;
+  double takeoff_altitude = 1.0;     // m; the firmware climbs to about 1 m and hovers
+  double landing_gaz = 0.7;          // fraction of max vertical speed used to descend
+  double battery_drain_per_s = 0.05; // percent per second in flight (about 12 min)
+  Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
+  double start_yaw = 0;
+  int max_datagrams_per_tick = 64;
+  std::size_t max_log = 100000;  // received commands kept for inspection
+};
+
+struct ReceivedCommand {
+  double time = 0;
+  at::Parsed command;
+  bool accepted = false;  // false: sequence number not above the last one
+};
+
+struct EmulatorStats {
+  int at_datagrams = 0;
+  int commands = 0;
+  int malformed = 0;
+  int out_of_sequence = 0;
+  int oversized_datagrams = 0;  // above 1024 bytes: the firmware drops them
+  int triggers = 0;
+  int navdata_sent = 0;
+  int config_commands = 0;
+  int ctrl_acks = 0;
+  int watchdog_resets = 0;
+  int watchdog_trips = 0;
+};
+
+class ArDroneEmulator {
+ public:
+  explicit ArDroneEmulator(EmulatorConfig config = {}, std::unique_ptr<Airframe> airframe = nullptr);
+
+  void tick(double now);
+
+  uint16_t at_port() const { return at_socket_.local_port(); }
+  uint16_t navdata_port() const { return nav_socket_.local_port(); }
+  navdata::ControlState control_state() const { return control_; }
+  uint32_t state_bits() const;
+  bool demo_mode() const { return demo_mode_; }
+  bool emergency() const { return emergency_; }
+  bool trimmed() const { return trims_ > 0; }
+  AirframeState truth() const { return airframe_->state(); }
+  const std::vector<ReceivedCommand>& log() const { return log_; }
+  const EmulatorStats& stats() const { return stats_; }
+  // Test hook: stop answering (navdata and command handling), as a drone out of Wi-Fi range.
+  void set_radio_silent(bool silent) { radio_silent_ = silent; }
+
+ private:
+  void receive_commands(double now);
+  void receive_triggers();
+  void handle(const at::Parsed& c, double now);
+  void handle_ref(int32_t value);
+  void handle_config(const at::Parsed& c);
+  void update_flight(double now, double dt);
+  AirframeCommand airframe_command() const;
+  void send_navdata(double now);
+
+  EmulatorConfig config_;
+  std::unique_ptr<Airframe> airframe_;
+  UdpSocket at_socket_, nav_socket_;
+  std::optional<Endpoint> client_;
+  navdata::ControlState control_ = navdata::ControlState::Landed;
+  bool demo_mode_ = false, ack_pending_ = false, watchdog_ = false, com_lost_ = false;
+  bool emergency_ = false, emergency_bit_ = false, radio_silent_ = false;
+  int trims_ = 0;
+  at::Pcmd pcmd_;
+  std::optional<uint32_t> last_seq_;
+  double last_command_ = 0, last_navdata_ = -1, last_tick_ = -1;
+  uint32_t nav_sequence_ = 0;
+  double battery_ = 100;
+  std::vector<ReceivedCommand> log_;
+  EmulatorStats stats_;
+};
+
+}  // namespace dronecine::hw
