@@ -1,0 +1,64 @@
+#pragma once
+// Feasible camera orientation for a hovering drone (paper section 4.1, Algorithm 1): roll and
+// pitch stay 0 (a non-zero one sets the drone in motion), so only yaw and the gimbal tilt are
+// free, the tilt within the drone's interval. From a look-at initialisation, yaw and tilt are
+// corrected alternately by the mean angular error of the targets until both corrections fall
+// below epsilon.
+#include <span>
+#include <vector>
+
+#include "geometry/camera.hpp"
+
+namespace dronecine::orientation {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+struct OrientationSettings {
+  // Stop when |delta yaw| and |delta tilt| of an iteration are both below this (radians).
+  // 1e-12: the corrections converge linearly, so this reaches double precision on screen.
+  double epsilon = 1e-12;
+  // Iteration cap; the alternation converges in tens of iterations except for targets near
+  // the vertical, where the yaw correction has little grip.
+  int max_iterations = 500;
+};
+void validate(const OrientationSettings& s);
+
+struct Orientation {
+  double roll = 0, pitch = 0, yaw = 0, tilt = 0;  // radians; roll and pitch always 0
+};
+
+// Screen residual of one target under an orientation.
+struct TargetResidual {
+  Vec2 screen = Vec2::Zero();  // where the target projects
+  bool in_front = false;
+  // Distance between projected and desired screen positions (normalised units); a target
+  // behind the camera scores kBehindPenalty plus its angle error.
+  double screen_error = 0;
+  double angle_error = 0;  // radians between the desired view ray and the target direction
+};
+constexpr double kBehindPenalty = 4.0;  // above any on-screen distance (2 sqrt 2)
+
+struct OrientationResult {
+  Orientation orientation;
+  std::vector<TargetResidual> residuals;
+  double mean_screen_error = 0;          // mean of residuals[i].screen_error
+  double initial_mean_screen_error = 0;  // the same for the (clamped) look-at initialisation
+  int iterations = 0;
+  bool converged = false;  // both corrections fell below epsilon before the cap
+};
+
+// The paper's computeInitialOrientation: look along the mean of the unit target directions,
+// tilt clamped to the interval. Throws InvalidArgument if a target is at the eye.
+Orientation look_at_orientation(const Vec3& eye, std::span<const Vec3> targets, const geometry::TiltInterval& tilt);
+
+std::vector<TargetResidual> residuals(const geometry::CameraModel& cam, const Vec3& eye, const Orientation& o,
+                                      std::span<const Vec3> targets, std::span<const Vec2> desired);
+
+// Algorithm 1 for N >= 1 targets. Returns the best orientation met (the initialisation
+// included), so the mean screen error never exceeds the look-at one.
+OrientationResult solve_orientation(const Vec3& eye, std::span<const Vec3> targets, std::span<const Vec2> desired,
+                                    const geometry::CameraModel& cam, const geometry::TiltInterval& tilt,
+                                    const OrientationSettings& settings = {});
+
+}  // namespace dronecine::orientation
