@@ -196,6 +196,156 @@ DC_API dc_status dc_obstacle_count(dc_context* ctx, int32_t* out_count);
 /* Camera model, Drone Toric Space, feasible orientation, framing metrics (toric)       */
 /* ------------------------------------------------------------------------------------ */
 
+/* Camera model: horizontal FOV, aspect, normalised screen coordinates in [-1,1]^2 (+x right,
+ * +y up). Camera rotation R = Rz(yaw) * Rx(pitch + tilt) * Ry(roll), columns (right,
+ * forward, up); yaw 0 looks +Y, positive yaw turns left, positive tilt looks up. */
+typedef struct dc_camera {
+  int32_t size;     /* sizeof(dc_camera) */
+  double fov_h;     /* horizontal field of view, radians, in (0, pi); default pi/2 */
+  double aspect;    /* width / height, > 0; default 16/9 */
+  double near_clip; /* metres, > 0; default 0.05 */
+  double far_clip;  /* metres, > near_clip; default 1000 */
+} dc_camera;
+
+DC_API dc_camera dc_default_camera(void);
+
+/* A drone configuration q = (x, y, z, roll, pitch, yaw, tilt); the camera sits at position. */
+typedef struct dc_drone_pose {
+  dc_vec3 position;                /* metres, world frame */
+  double roll, pitch, yaw, tilt;   /* radians */
+} dc_drone_pose;
+
+/* Projects count world points: out_screen[i] normalised screen coordinates (finite, meaningful
+ * only when out_in_front[i] = 1). out_in_front may be NULL. */
+DC_API dc_status dc_camera_project(dc_context* ctx, const dc_camera* camera, const dc_drone_pose* pose,
+                                   const dc_vec3* points, int32_t count, dc_vec2* out_screen, int32_t* out_in_front);
+/* out_inside[i] = 1 if points[i] lies in the view frustum (near..far, inside [-1,1]^2). */
+DC_API dc_status dc_camera_frustum_contains(dc_context* ctx, const dc_camera* camera, const dc_drone_pose* pose,
+                                            const dc_vec3* points, int32_t count, int32_t* out_inside);
+
+/* Drone Toric Space coordinate (paper section 4, docs/toric.md). Two targets: alpha is the
+ * angle (radians) under which the camera sees A and B; one target: alpha is the sphere radius
+ * (metres). phi in [-1,1]: 0 at the targets' height, +1 above, -1 below. theta in [-1,1]:
+ * two targets: 0 behind B, +-1 behind A, > 0 on the (B - A) x Z side of the line of interest;
+ * one target: 0 in front of it, +-1 behind, > 0 towards its left. */
+typedef struct dc_dts_coord { double alpha, phi, theta; } dc_dts_coord;
+
+typedef enum dc_safety_type {
+  DC_SAFETY_NONE = 0,
+  DC_SAFETY_CONCAVE = 1, /* type #1: sphere, concave */
+  DC_SAFETY_CONVEX = 2,  /* type #2: sphere, convex */
+  DC_SAFETY_PLANE = 3,   /* type #3: plane orthogonal to AB */
+  DC_SAFETY_TYPE_FORCE32 = 0x7fffffff
+} dc_safety_type;
+
+typedef enum dc_camera_region {
+  DC_REGION_EXTERNAL_A = 0,      /* |theta| in (0.875, 1] */
+  DC_REGION_EXTERNAL_APEX_A = 1, /* |theta| in (0.625, 0.875] */
+  DC_REGION_APEX = 2,            /* |theta| in [0.375, 0.625] */
+  DC_REGION_EXTERNAL_APEX_B = 3, /* |theta| in [0.125, 0.375) */
+  DC_REGION_EXTERNAL_B = 4,      /* |theta| in [0, 0.125) */
+  DC_CAMERA_REGION_FORCE32 = 0x7fffffff
+} dc_camera_region;
+
+/* World position of a two-target DTS coordinate; a, b: targets (metres, world frame), d_s:
+ * safety distance (metres, > 0). alpha must be in (0, max_alpha] (dc_dts_surface_info). */
+DC_API dc_status dc_dts_to_world(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, dc_dts_coord c, dc_vec3* out);
+/* DTS coordinate of a world position. Positions on no surface (closer than d_s to a target,
+ * inside the max_alpha sphere, on the axis beyond the safety points) get the coordinate of the
+ * nearest surface along the ray from the targets' midpoint; *out_on_surface (may be NULL) says
+ * whether p itself round-trips. */
+DC_API dc_status dc_dts_from_world(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, dc_vec3 p, dc_dts_coord* out,
+                                   int32_t* out_on_surface);
+/* One target facing yaw (radians, 0 faces +Y): a sphere of radius alpha >= d_s. */
+DC_API dc_status dc_dts1_to_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_dts_coord c, dc_vec3* out);
+/* alpha is the distance, raised to d_s inside the safety sphere. */
+DC_API dc_status dc_dts1_from_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_vec3 p, dc_dts_coord* out);
+/* Angle (radians) between the view rays through two screen positions. */
+DC_API dc_status dc_dts_alpha_from_screen(dc_context* ctx, dc_vec2 screen_a, dc_vec2 screen_b, const dc_camera* camera,
+                                          double* out_alpha);
+/* Camera region of theta (dc_camera_region) and the [lo, hi] interval of |theta| it covers. */
+DC_API dc_status dc_dts_region(dc_context* ctx, double theta, int32_t* out_region, double* out_lo, double* out_hi);
+
+typedef struct dc_dts_surface_info {
+  double max_alpha;      /* radians: largest alpha with a surface for these targets and d_s */
+  double plane_alpha;    /* radians: alpha whose safety replacements are planes (type #3) */
+  int32_t safety_type;   /* dc_safety_type near A and near B (the same by symmetry) */
+  double junction_theta; /* |theta| in [1 - j, j] is the pure toric part */
+  double toric_radius;   /* metres: radius r of the toric arc */
+  double safety_curvature; /* 1/metres: signed curvature of the replacement arcs */
+} dc_dts_surface_info;
+
+/* Properties of the surface of angle alpha (radians) for targets a, b and safety d_s. */
+DC_API dc_status dc_dts_surface_info_get(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, double alpha,
+                                         dc_dts_surface_info* out);
+
+/* Feasible orientation (paper section 4.1, Algorithm 1): roll = pitch = 0, yaw free, tilt
+ * clamped to [tilt_min, tilt_max] (a fixed camera is [0, 0]). */
+typedef struct dc_orientation_settings {
+  int32_t size;           /* sizeof(dc_orientation_settings) */
+  double tilt_min;        /* radians, >= -pi/2; default -pi/2 */
+  double tilt_max;        /* radians, <= pi/2, >= tilt_min; default pi/2 */
+  double epsilon;         /* radians: stop when both corrections are below; default 1e-12 */
+  int32_t max_iterations; /* iteration cap, >= 1; default 500 */
+} dc_orientation_settings;
+
+DC_API dc_orientation_settings dc_default_orientation_settings(void);
+
+typedef struct dc_target_residual {
+  dc_vec2 screen;      /* where the target projects (normalised screen coordinates) */
+  int32_t in_front;    /* 1 if in front of the camera */
+  double screen_error; /* distance to the desired position; 4 + angle_error if behind */
+  double angle_error;  /* radians between the desired view ray and the target direction */
+} dc_target_residual;
+
+typedef struct dc_orientation_result {
+  double roll, pitch, yaw, tilt;    /* radians; roll and pitch are always 0 */
+  double mean_screen_error;         /* mean of the residuals' screen_error */
+  double initial_mean_screen_error; /* the same for the look-at initialisation (never smaller) */
+  int32_t iterations;
+  int32_t converged;                /* 1 if both corrections fell below epsilon */
+} dc_orientation_result;
+
+/* Orientation of a drone hovering at position (metres, world frame) that puts count >= 1
+ * targets at desired_screen. out_residuals: count entries, may be NULL. */
+DC_API dc_status dc_orientation_solve(dc_context* ctx, dc_vec3 position, const dc_vec3* targets,
+                                      const dc_vec2* desired_screen, int32_t count, const dc_camera* camera,
+                                      const dc_orientation_settings* settings, dc_orientation_result* out,
+                                      dc_target_residual* out_residuals);
+
+/* Framing metrics (the paper's three distances, each 0 when matching, 2 when opposite). */
+typedef struct dc_framed_target {
+  dc_vec3 position; /* metres, world frame: the point framed */
+  double radius;    /* metres, > 0: its image is the target's size */
+  double yaw;       /* facing, radians (0 faces +Y) */
+} dc_framed_target;
+
+typedef struct dc_framing_spec {
+  dc_vec2 screen;        /* wanted normalised screen position */
+  double size;           /* wanted image diameter / screen height, > 0 */
+  double view_azimuth;   /* radians: 0 seen from the front, > 0 from the target's left */
+  double view_elevation; /* radians, |e| <= pi/2: > 0 seen from above */
+} dc_framing_spec;
+
+typedef struct dc_framing_target_metrics {
+  dc_vec2 screen;
+  double size;
+  double view_azimuth, view_elevation; /* radians, actual */
+  double position_distance, size_distance, view_distance; /* each in [0, 2] */
+  int32_t on_screen;  /* 1 inside the frustum */
+  int32_t unoccluded; /* 1 visible, 0 hidden by the scene, -1 not tested (no scene loaded) */
+} dc_framing_target_metrics;
+
+typedef struct dc_framing_metrics {
+  double position, size, view_angle; /* means over targets, each in [0, 2] */
+} dc_framing_metrics;
+
+/* Evaluates a framing of count >= 1 targets from pose. Occlusion uses the loaded scene (static
+ * mesh and obstacles) when there is one. out_per_target: count entries, may be NULL. */
+DC_API dc_status dc_framing_evaluate(dc_context* ctx, const dc_camera* camera, const dc_drone_pose* pose,
+                                     const dc_framed_target* targets, const dc_framing_spec* specs, int32_t count,
+                                     dc_framing_metrics* out, dc_framing_target_metrics* out_per_target);
+
 /* ------------------------------------------------------------------------------------ */
 /* Through-the-lens manipulators (manipulate)                                           */
 /* ------------------------------------------------------------------------------------ */
@@ -204,13 +354,455 @@ DC_API dc_status dc_obstacle_count(dc_context* ctx, int32_t* out_count);
 /* Roadmap and planners (roadmap, plan)                                                 */
 /* ------------------------------------------------------------------------------------ */
 
+/* Roadmap: overlapping spheres of static free space (radius = clearance - drone_radius), nodes
+ * are portals (the disks where two spheres meet), edges join portals sharing a sphere.
+ * Planners return polylines through portal centres. See docs/roadmap.md. */
+
+typedef struct dc_roadmap_settings {
+  int32_t size;               /* sizeof(dc_roadmap_settings) */
+  uint64_t seed;              /* sampling seed; same seed, same roadmap; default 1 */
+  double drone_radius;        /* metres, > 0; default 0.35 (AR.Drone hull + tracking error) */
+  double min_sphere_radius;   /* metres, > 0; default 0.25 */
+  double max_sphere_radius;   /* metres, >= min; default 2.0 (splits halls into several spheres) */
+  int32_t coverage_samples;   /* consecutive covered random samples that end sampling; default 300 */
+  int32_t max_spheres;        /* 1..40000; default 8000 */
+  int32_t frontier_samples;   /* points probed around each new sphere, 0..1000; default 20 */
+  double min_portal_radius;   /* metres, >= 0; thinner portals are dropped; default 0.1 */
+  int32_t visibility_rays;    /* rays per sphere pair, 1..255; default 8 */
+  double visibility_range;    /* metres between sphere surfaces beyond which pairs count as occluded; 0 = all (default) */
+  int32_t threads;            /* worker threads, 1..64; results do not depend on it; default 2 */
+} dc_roadmap_settings;
+
+DC_API dc_roadmap_settings dc_default_roadmap_settings(void);
+
+/* Builds the roadmap of the loaded scene, or loads it from cache_path (UTF-8, may be NULL for
+ * no cache) when that file was written for the same scene hash and settings. A stale or
+ * corrupt cache is rebuilt and overwritten (dc_roadmap_cache_message says why). progress may
+ * be NULL; returning non-zero from it stops the build with DC_ERROR_CANCELLED, and the
+ * previous roadmap (if any) stays. */
+DC_API dc_status dc_roadmap_build(dc_context* ctx, const dc_roadmap_settings* settings, const char* cache_path,
+                                  dc_progress_fn progress, void* user);
+
+typedef enum dc_cache_outcome {
+  DC_CACHE_NOT_USED = 0,       /* no cache path given */
+  DC_CACHE_LOADED = 1,         /* loaded from the cache */
+  DC_CACHE_BUILT_SAVED = 2,    /* no cache file: built and saved */
+  DC_CACHE_REBUILT = 3,        /* cache stale or corrupt: rebuilt and replaced */
+  DC_CACHE_OUTCOME_FORCE32 = 0x7fffffff
+} dc_cache_outcome;
+
+typedef struct dc_roadmap_stats {
+  int32_t size;                /* sizeof(dc_roadmap_stats), set by the caller */
+  int32_t sphere_count;
+  int32_t node_count;          /* portals */
+  int32_t edge_count;          /* undirected */
+  double mean_sphere_radius;   /* metres */
+  double mean_visibility;      /* mean sphere-pair visibility fraction in [0,1] */
+  double build_seconds;        /* wall time of the last build or load */
+  int32_t cache_outcome;       /* dc_cache_outcome of the last build */
+  int32_t blocked_nodes;       /* nodes touched by obstacles or regions at the last update */
+  int32_t blocked_spheres;
+  int32_t unreachable_nodes;   /* tagged by the last plan's drone motion */
+  uint64_t scene_hash;         /* content hash of the scene it was built for */
+} dc_roadmap_stats;
+
+DC_API dc_status dc_roadmap_get_stats(dc_context* ctx, dc_roadmap_stats* out);
+/* One sentence on what the last build did with its cache. Valid until the next call on ctx. */
+DC_API dc_status dc_roadmap_cache_message(dc_context* ctx, const char** out_message);
+
+typedef struct dc_sphere { dc_vec3 centre; double radius; } dc_sphere;  /* metres, world frame */
+typedef struct dc_portal {
+  dc_vec3 centre;    /* metres, world frame */
+  dc_vec3 normal;    /* unit, from sphere_a to sphere_b */
+  double radius;     /* metres; 0 for inserted start/goal points */
+  int32_t sphere_a;  /* sphere indices; -1 for inserted points */
+  int32_t sphere_b;
+} dc_portal;
+typedef struct dc_roadmap_edge { int32_t a, b, sphere; } dc_roadmap_edge;  /* node indices, a < b */
+
+/* Copy-out arrays: *count receives the number available; if capacity is smaller the call
+ * returns DC_ERROR_CAPACITY and copies nothing. out may be NULL with capacity 0 to ask the count. */
+DC_API dc_status dc_roadmap_get_spheres(dc_context* ctx, dc_sphere* out, int32_t capacity, int32_t* count);
+DC_API dc_status dc_roadmap_get_nodes(dc_context* ctx, dc_portal* out, int32_t capacity, int32_t* count);
+DC_API dc_status dc_roadmap_get_edges(dc_context* ctx, dc_roadmap_edge* out, int32_t capacity, int32_t* count);
+/* Node flags at the last update: bit 0 blocked (obstacle or region), bit 1 unreachable. */
+DC_API dc_status dc_roadmap_get_node_flags(dc_context* ctx, int32_t* out, int32_t capacity, int32_t* count);
+/* Fraction in [0,1] of unobstructed rays between two spheres (static geometry only). */
+DC_API dc_status dc_roadmap_sphere_visibility(dc_context* ctx, int32_t sphere_a, int32_t sphere_b, double* out);
+
+/* Half-space normal . x <= offset (normal need not be unit); a region is the intersection
+ * of its planes. */
+typedef struct dc_plane { dc_vec3 normal; double offset; } dc_plane;
+/* Replaces the caller's convex no-fly regions (e.g. another drone's frustum): planes holds
+ * region_count groups of plane_counts[i] planes each. region_count 0 clears them. */
+DC_API dc_status dc_roadmap_set_regions(dc_context* ctx, const dc_plane* planes, const int32_t* plane_counts,
+                                        int32_t region_count);
+/* Re-tags nodes against the current obstacles and regions (plans and checks do this too). */
+DC_API dc_status dc_roadmap_update(dc_context* ctx);
+
+typedef enum dc_plan_status {
+  DC_PLAN_EXACT = 0,         /* path found between the requested endpoints */
+  DC_PLAN_APPROXIMATE = 1,   /* best effort: an endpoint was snapped to the roadmap */
+  DC_PLAN_NO_PATH = 2,
+  DC_PLAN_INVALID_START = 3, /* start inside an obstacle or outside the bounds */
+  DC_PLAN_INVALID_GOAL = 4,
+  DC_PLAN_TIMEOUT = 5,       /* max_expansions reached */
+  DC_PLAN_STATUS_FORCE32 = 0x7fffffff
+} dc_plan_status;
+
+typedef enum dc_plan_metric {
+  DC_METRIC_TAU = 0,       /* paper 6.1: [1 + w_o O] D_tau in (alpha, phi, theta, z) */
+  DC_METRIC_EUCLIDEAN = 1, /* Oskam et al.: [1 + w_o O] metres */
+  DC_PLAN_METRIC_FORCE32 = 0x7fffffff
+} dc_plan_metric;
+
+typedef struct dc_drone_motion {
+  int32_t enabled;          /* 1: tag nodes the drone cannot reach for this plan; default 0 */
+  dc_vec3 velocity;         /* m/s, world frame (position is the plan's start) */
+  double max_speed;         /* m/s, > 0; default 3 */
+  double max_acceleration;  /* m/s^2, > 0; default 2 */
+} dc_drone_motion;
+
+typedef struct dc_framing_plan_request {
+  int32_t size;              /* sizeof(dc_framing_plan_request) */
+  int32_t metric;            /* dc_plan_metric; default DC_METRIC_TAU */
+  dc_vec3 start;             /* drone centre, metres, world frame */
+  dc_vec3 goal;
+  int32_t target_count;      /* 1 or 2; default 2 */
+  dc_vec3 target_a;          /* metres, world frame */
+  dc_vec3 target_b;          /* unused with one target */
+  double target_yaw;         /* one target: facing, radians (0 faces +Y) */
+  double safety_distance;    /* d_S, metres, > 0; default 1 */
+  double occlusion_weight;   /* w_o in [0,1]; default 0.5 */
+  dc_drone_motion motion;
+  int32_t max_expansions;    /* >= 1; default 500000 */
+} dc_framing_plan_request;
+
+DC_API dc_framing_plan_request dc_default_framing_plan_request(void);
+
+typedef struct dc_sketch_plan_request {
+  int32_t size;              /* sizeof(dc_sketch_plan_request) */
+  double resample_step;      /* metres between resampled sketch points, > 0; default 0.5 */
+  int32_t window;            /* W: index advance per edge, 1..1000; default 10 */
+  dc_drone_motion motion;    /* position is the sketch's first point */
+  int32_t max_expansions;    /* >= 1; default 2000000 */
+} dc_sketch_plan_request;
+
+DC_API dc_sketch_plan_request dc_default_sketch_plan_request(void);
+
+/* A planned polyline. The arrays are owned by ctx and valid until the next plan of the same
+ * kind, the next dc_roadmap_build or dc_context_destroy. */
+typedef struct dc_plan_result {
+  int32_t size;                 /* sizeof(dc_plan_result), set by the caller */
+  int32_t status;               /* dc_plan_status */
+  int32_t point_count;
+  double cost;                  /* in the planner's metric */
+  double length;                /* metres */
+  int32_t expansions;           /* A* expansions */
+  const dc_vec3* points;        /* point_count drone centres, metres, world frame */
+  const dc_portal* portals;     /* point_count: the portal at each point (radius 0 at inserted endpoints) */
+  const int32_t* nodes;         /* point_count roadmap node indices; -1 start, -2 goal */
+  const int32_t* sketch_index;  /* sketch plans: resampled sketch index per point; NULL for framing */
+} dc_plan_result;
+
+/* Framing mode: shortest path from start to goal around static geometry and current obstacles.
+ * A status that is not EXACT is not an error: the call returns DC_OK with out->status set. */
+DC_API dc_status dc_plan_framing(dc_context* ctx, const dc_framing_plan_request* request, dc_plan_result* out);
+/* Sketch mode: the collision-free roadmap path closest to the polyline (points with their
+ * heights as z, metres, world frame; count >= 2). Loops in the sketch are kept. */
+DC_API dc_status dc_plan_sketch(dc_context* ctx, const dc_vec3* points, int32_t count,
+                                const dc_sketch_plan_request* request, dc_plan_result* out);
+
+typedef enum dc_path_kind { DC_PATH_FRAMING = 0, DC_PATH_SKETCH = 1, DC_PATH_KIND_FORCE32 = 0x7fffffff } dc_path_kind;
+/* Re-checks the last path of that kind against current obstacles and regions: *out_valid = 1
+ * if still safe, else 0 and *out_first_bad_segment = i (points i..i+1). out_first_bad_segment may be NULL. */
+DC_API dc_status dc_plan_check(dc_context* ctx, int32_t kind, int32_t* out_valid, int32_t* out_first_bad_segment);
+/* Short English name of a dc_plan_status ("exact", "no path", ...); static storage. */
+DC_API const char* dc_plan_status_name(int32_t status);
+
 /* ------------------------------------------------------------------------------------ */
 /* Trajectories and control (trajectory, control)                                       */
 /* ------------------------------------------------------------------------------------ */
 
+/* Trajectories: C4 piecewise quintic curves through a planner's key points, each interior key
+ * point free inside its portal disk, minimising the integral of squared jerk (paper 6.3),
+ * then re-timed so speed and acceleration stay within the limits. A trajectory is owned by
+ * the context until dc_trajectory_destroy (or dc_context_destroy). */
+typedef struct dc_trajectory_id { int32_t index; uint32_t generation; } dc_trajectory_id;
+
+/* Key points move inside dc_portal disks (declared with the roadmap: a plan result's portals
+ * go straight in): centre (metres, world frame), normal (non-zero, need not be unit), radius
+ * (metres, >= 0; 0 pins the point); sphere_a / sphere_b are ignored here. */
+
+typedef enum dc_smooth_status {
+  DC_SMOOTH_OPTIMAL = 0,        /* Ipopt converged */
+  DC_SMOOTH_APPROXIMATE = 1,    /* iteration limit / acceptable stop: best feasible iterate */
+  DC_SMOOTH_SOLVER_FAILED = 2,  /* Ipopt failed: the curve through the given key points */
+  DC_SMOOTH_NOT_OPTIMISED = 3,  /* no free key point, or optimise = 0 */
+  DC_SMOOTH_STATUS_FORCE32 = 0x7fffffff
+} dc_smooth_status;
+
+typedef struct dc_trajectory_settings {
+  int32_t size;             /* sizeof(dc_trajectory_settings) */
+  double max_speed;         /* m/s, > 0; default 3 */
+  double max_acceleration;  /* m/s^2, > 0; default 1.5 (below g tan 12 deg, what an AR.Drone can do) */
+  double nominal_speed;     /* m/s, > 0; cruise speed turning segment lengths into durations; default 1.5 */
+  double min_segment_time;  /* s, > 0; default 0.2 */
+  int32_t optimise;         /* 1: move key points within portals (default); 0: interpolate only */
+  int32_t max_iterations;   /* Ipopt iterations, 1..100000; default 100 */
+  double tolerance;         /* Ipopt relative tolerance, > 0; default 1e-8 */
+} dc_trajectory_settings;
+
+DC_API dc_trajectory_settings dc_default_trajectory_settings(void);
+
+/* Smooths count >= 2 key points (world frame). portals: NULL (no freedom) or count entries, the
+ * first and last ignored (the ends are fixed); each interior key point must lie in its disk.
+ * Starts and ends at rest. *out_id receives the new trajectory. */
+DC_API dc_status dc_trajectory_smooth(dc_context* ctx, const dc_vec3* key_points, const dc_portal* portals,
+                                      int32_t count, const dc_trajectory_settings* settings,
+                                      dc_trajectory_id* out_id);
+DC_API dc_status dc_trajectory_destroy(dc_context* ctx, dc_trajectory_id id);
+
+typedef struct dc_trajectory_info {
+  int32_t size;                /* sizeof(dc_trajectory_info), set by the caller */
+  int32_t status;              /* dc_smooth_status */
+  int32_t retimed;             /* 1 if sections were slowed to respect the limits */
+  int32_t segment_count;
+  int32_t iterations;          /* Ipopt iterations */
+  double duration;             /* s */
+  double length;               /* m, arc length */
+  double jerk_interpolating;   /* m^2/s^5: jerk integral through the given key points, allocated times */
+  double jerk_optimised;       /* same through the optimised key points (<= jerk_interpolating) */
+  double slowdown;             /* final duration / allocated duration (1 when not re-timed) */
+  double peak_speed;           /* m/s, sampled, final curve */
+  double peak_acceleration;    /* m/s^2, sampled, final curve */
+} dc_trajectory_info;
+
+DC_API dc_status dc_trajectory_get_info(dc_context* ctx, dc_trajectory_id id, dc_trajectory_info* out);
+
+/* The curve and its derivatives at time t (s, clamped to [0, duration]); world frame. */
+typedef struct dc_trajectory_sample {
+  double t;
+  dc_vec3 position;      /* m */
+  dc_vec3 velocity;      /* m/s */
+  dc_vec3 acceleration;  /* m/s^2 */
+  dc_vec3 jerk;          /* m/s^3 */
+  dc_vec3 snap;          /* m/s^4 */
+} dc_trajectory_sample;
+
+DC_API dc_status dc_trajectory_evaluate(dc_context* ctx, dc_trajectory_id id, double t, dc_trajectory_sample* out);
+/* count >= 2 samples evenly spaced in time from 0 to the duration, into out[count]. */
+DC_API dc_status dc_trajectory_sample_uniform(dc_context* ctx, dc_trajectory_id id, int32_t count,
+                                              dc_trajectory_sample* out);
+/* The key points the curve passes through (optimised) and their times (s). *out_count receives
+ * segment_count + 1; DC_ERROR_CAPACITY if capacity is smaller. out_times may be NULL. */
+DC_API dc_status dc_trajectory_get_key_points(dc_context* ctx, dc_trajectory_id id, dc_vec3* out_points,
+                                              double* out_times, int32_t capacity, int32_t* out_count);
+
+/* Time-free following (paper 6.4): the caller drives the speed along the curve; each step
+ * tracks the curve point closest to the drone (only forward) and returns the goal ahead. A
+ * follower keeps its trajectory alive even if the trajectory id is destroyed. */
+typedef struct dc_follower_id { int32_t index; uint32_t generation; } dc_follower_id;
+
+typedef enum dc_follow_input {
+  DC_FOLLOW_ACCELERATION = 0, /* input: acceleration along the path, m/s^2 */
+  DC_FOLLOW_SPEED = 1,        /* input: desired speed along the path, m/s */
+  DC_FOLLOW_INPUT_FORCE32 = 0x7fffffff
+} dc_follow_input;
+
+typedef struct dc_follower_settings {
+  int32_t size;             /* sizeof(dc_follower_settings) */
+  double max_speed;         /* m/s, > 0, clamp on the input speed; default 1.5 */
+  double max_acceleration;  /* m/s^2, > 0, clamp on the input acceleration; default 1 */
+  double search_window;     /* m ahead of the last closest point searched; default 2 */
+  double max_lead;          /* m the goal may run ahead of the closest point; default 1 */
+} dc_follower_settings;
+
+DC_API dc_follower_settings dc_default_follower_settings(void);
+
+typedef struct dc_follow_goal {
+  dc_vec3 position;      /* m, world frame, on the curve */
+  dc_vec3 velocity;      /* m/s (feed-forward for dc_controller_step) */
+  dc_vec3 acceleration;  /* m/s^2 */
+  double closest_u;      /* m, arc length of the curve point closest to the drone */
+  double goal_u;         /* m, arc length of the goal */
+  double speed;          /* m/s along the path after clamping */
+  double length;         /* m, total arc length */
+  int32_t finished;      /* 1 once the goal reached the end and stopped */
+} dc_follow_goal;
+
+DC_API dc_status dc_follower_create(dc_context* ctx, dc_trajectory_id trajectory, const dc_follower_settings* settings,
+                                    dc_follower_id* out_id);
+/* dt > 0 (s); drone_position: m, world frame; input per mode (dc_follow_input). */
+DC_API dc_status dc_follower_step(dc_context* ctx, dc_follower_id id, double dt, dc_vec3 drone_position,
+                                  double input, int32_t mode, dc_follow_goal* out_goal);
+DC_API dc_status dc_follower_destroy(dc_context* ctx, dc_follower_id id);
+
+/* LQR tracking controller for an AR.Drone 2.0-like quadrotor (paper 6.4). Stateless per call;
+ * gains are solved from the discrete Riccati equation when the settings change and cached. */
+typedef struct dc_controller_settings {
+  int32_t size;                   /* sizeof(dc_controller_settings) */
+  double period;                  /* s between commands, (0, 1]; default 1/30 */
+  double max_tilt;                /* rad, roll/pitch at command 1; default 12 deg */
+  double max_vertical_speed;      /* m/s at command 1; default 1 */
+  double max_yaw_rate;            /* rad/s at command 1; default 100 deg/s */
+  double attitude_time_constant;  /* s, first-order tilt response; default 0.15 */
+  double vertical_time_constant;  /* s; default 0.3 */
+  double yaw_time_constant;       /* s; default 0.2 */
+  double drag;                    /* 1/s, linear drag; default 0.5 */
+  int32_t has_gimbal;             /* 1 (default): gimbal_tilt is commanded; 0: always 0 */
+  double gimbal_min;              /* rad, camera tilt interval; default -80 deg */
+  double gimbal_max;              /* rad; default 20 deg */
+  double weight_position;         /* LQR state weights (per m, m/s, rad squared) ... */
+  double weight_velocity;
+  double weight_tilt;
+  double weight_tilt_command;     /* ... and command weights (per unit command squared) */
+  double weight_altitude;
+  double weight_vertical_velocity;
+  double weight_vertical_command;
+  double weight_yaw;
+  double weight_yaw_rate;
+  double weight_yaw_command;
+} dc_controller_settings;
+
+DC_API dc_controller_settings dc_default_controller_settings(void);
+
+/* A drone's measured state. roll > 0: right side down; pitch > 0: nose up (radians); yaw and
+ * yaw_rate in dronecine's convention (0 looks along +Y, > 0 turns counter-clockwise). */
+typedef struct dc_drone_state {
+  dc_vec3 position;  /* m, world frame */
+  dc_vec3 velocity;  /* m/s, world frame */
+  double roll, pitch, yaw, yaw_rate;
+} dc_drone_state;
+
+/* What the drone should do now: typically dc_trajectory_evaluate at the current time, or a
+ * dc_follow_goal (jerk zero). yaw in dronecine's convention; gimbal_tilt rad, > 0 looks up. */
+typedef struct dc_reference {
+  dc_vec3 position, velocity, acceleration, jerk;
+  double yaw, yaw_rate;
+  double gimbal_tilt;
+} dc_reference;
+
+/* AR.Drone 2.0 inputs, each in [-1, 1], with AT*PCMD's signs so a link forwards them as is:
+ * roll > 0 tilts right, pitch > 0 nose up (moves backwards), vertical_speed > 0 climbs,
+ * yaw_rate > 0 turns clockwise seen from above. gimbal_tilt: rad within the gimbal interval. */
+typedef struct dc_command {
+  double roll, pitch, vertical_speed, yaw_rate;
+  double gimbal_tilt;
+} dc_command;
+
+DC_API dc_status dc_controller_step(dc_context* ctx, const dc_controller_settings* settings,
+                                    const dc_drone_state* state, const dc_reference* reference, dc_command* out);
+
 /* ------------------------------------------------------------------------------------ */
 /* Drones, targets, director and dc_step (director)                                     */
 /* ------------------------------------------------------------------------------------ */
+
+/* The director (paper section 3) keeps drones and targets, turns requests into paths,
+ * C4 trajectories and commands. An engine calls, each frame: dc_targets_set ... (actors),
+ * dc_step (with the tracked drone states), then dc_step_results (the commands). */
+
+typedef struct dc_drone_id { int32_t index; uint32_t generation; } dc_drone_id;
+typedef struct dc_target_id { int32_t index; uint32_t generation; } dc_target_id;
+
+typedef enum dc_role { DC_ROLE_MASTER = 0, DC_ROLE_SLAVE = 1, DC_ROLE_FORCE32 = 0x7fffffff } dc_role;
+typedef enum dc_mode {
+  DC_MODE_IDLE = 0,    /* hovering where it was told to hold */
+  DC_MODE_FRAMING = 1, /* flying to and keeping a framing of one or two targets */
+  DC_MODE_SKETCH = 2,  /* following a sketched path at the user's speed */
+  DC_MODE_MANUAL = 3,  /* through-the-lens manipulation */
+  DC_MODE_FORCE32 = 0x7fffffff
+} dc_mode;
+
+typedef struct dc_drone_settings {
+  int32_t size;            /* sizeof(dc_drone_settings) */
+  double fov_h;            /* rad, horizontal camera FOV; default 78 deg (AR.Drone 2.0: 92 deg diagonal) */
+  double aspect;           /* width / height; default 16/9 */
+  double tilt_min;         /* rad, gimbal interval; default 0 (fixed camera) */
+  double tilt_max;         /* rad; default 0 */
+  double safety_distance;  /* m, never closer to a target; default 1 */
+  double radius;           /* m, hull plus tracking error; default 0.35 */
+  double max_speed;        /* m/s along trajectories; default 2 */
+  double max_acceleration; /* m/s^2; default 1.5 */
+  int32_t role;            /* dc_role; default master (only the first master added stays master) */
+  dc_controller_settings control; /* autopilot model and LQR weights; gimbal taken from tilt_min/max */
+} dc_drone_settings;
+
+DC_API dc_drone_settings dc_default_drone_settings(void);
+DC_API dc_status dc_drone_add(dc_context* ctx, const dc_drone_settings* settings, const dc_drone_state* initial,
+                              dc_drone_id* out_id);
+DC_API dc_status dc_drone_remove(dc_context* ctx, dc_drone_id id);
+
+/* position: the framed point (head), m, world frame; yaw: facing, rad (0 faces +Y). */
+DC_API dc_status dc_target_add(dc_context* ctx, dc_vec3 position, double yaw, dc_target_id* out_id);
+DC_API dc_status dc_target_remove(dc_context* ctx, dc_target_id id);
+/* velocity: m/s, used to anticipate (may be zero). */
+DC_API dc_status dc_target_set(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity);
+
+/* A framing: targets, their desired screen positions ([-1,1]^2, +y up) and the view angle
+ * (phi, theta of the Drone Toric Space, each in [-1,1]); one target also takes a distance. */
+typedef struct dc_view_request {
+  int32_t size;            /* sizeof(dc_view_request) */
+  int32_t target_count;    /* 1 or 2; default 2 */
+  dc_target_id targets[2];
+  dc_vec2 screen[2];       /* default (-1/3, 0) and (1/3, 0): the thirds */
+  double distance;         /* m, one target only (>= safety distance); default 3 */
+  double phi;              /* default 0.1: slightly above */
+  double theta;            /* default 0.5: apex view */
+  double occlusion_weight; /* w_o in [0,1] of the tau-space planner; default 0.5 */
+} dc_view_request;
+
+DC_API dc_view_request dc_default_view_request(void);
+DC_API dc_status dc_drone_request_framing(dc_context* ctx, dc_drone_id drone, const dc_view_request* view);
+/* points: the user's 3D sketch (m, world frame, heights included), count >= 2, copied.
+ * framed: targets to keep framed along the way, or NULL (camera looks ahead). */
+DC_API dc_status dc_drone_request_sketch(dc_context* ctx, dc_drone_id drone, const dc_vec3* points, int32_t count,
+                                         const dc_view_request* framed);
+DC_API dc_status dc_drone_request_hold(dc_context* ctx, dc_drone_id drone);
+/* m/s along a sketched path, clamped to [0, max_speed]. */
+DC_API dc_status dc_drone_set_speed_input(dc_context* ctx, dc_drone_id drone, double speed);
+
+typedef struct dc_tracked_drone {
+  dc_drone_id id;
+  dc_drone_state state;
+  double gimbal_tilt; /* rad, as measured */
+} dc_tracked_drone;
+
+/* Advances the director by dt seconds (0 < dt <= 1) with the tracked drones (drones not
+ * listed keep their last state). Replans when a path would collide or the targets moved. */
+DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tracked, int32_t count);
+
+typedef struct dc_drone_output {
+  dc_drone_id id;
+  int32_t mode;            /* dc_mode */
+  int32_t role;            /* dc_role */
+  int32_t plan_status;     /* dc_plan_status of the last plan: 0 exact, 1 approximate, 2 no path, 3 invalid start, 4 invalid goal, 5 timeout */
+  int32_t smooth_status;   /* dc_smooth_status of the last smoothing */
+  int32_t replanned;       /* 1 if a new path was planned in this step */
+  int32_t replans;         /* plans since the request */
+  dc_command command;      /* send this to the drone */
+  dc_vec3 goal;            /* m, the reference point tracked now */
+  dc_vec3 goal_velocity;   /* m/s */
+  double goal_yaw;         /* rad */
+  double goal_tilt;        /* rad */
+  dc_vec3 viewpoint;       /* m, where the request puts the drone (end of the path) */
+  double progress;         /* fraction of the path's arc length done */
+  double orientation_residual; /* mean screen error of the framed targets (normalised units) */
+  double planning_ms;      /* spent in this step */
+  double smoothing_ms;
+} dc_drone_output;
+
+/* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,
+ * dc_drone_add or dc_drone_remove. */
+DC_API dc_status dc_step_results(dc_context* ctx, const dc_drone_output** out, int32_t* out_count);
+/* The drone's planned polyline (portal centres), valid until the next mutating call. */
+DC_API dc_status dc_drone_get_path(dc_context* ctx, dc_drone_id drone, const dc_vec3** out_points, int32_t* out_count);
+/* count >= 2 positions along the drone's current smoothed trajectory, uniform in time;
+ * *out_written = 0 when it has none. */
+DC_API dc_status dc_drone_sample_trajectory(dc_context* ctx, dc_drone_id drone, int32_t count, dc_vec3* out_positions,
+                                            int32_t* out_written);
+/* Makes a drone the master; the previous master becomes a slave (section 7). */
+DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone);
 
 /* ------------------------------------------------------------------------------------ */
 /* Multi-drone coordination (coordinate)                                                */

@@ -1,0 +1,207 @@
+#include "director/director.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "common/error.hpp"
+#include "orientation/feasible_orientation.hpp"
+#include "toric/drone_toric_space.hpp"
+
+namespace dronecine::director {
+
+namespace {
+
+
+bool finite_state(const DroneState& s) {
+  return geometry::finite(s.position) && geometry::finite(s.velocity) && std::isfinite(s.roll) &&
+         std::isfinite(s.pitch) && std::isfinite(s.yaw) && std::isfinite(s.tilt);
+}
+
+
+// The controller's model takes its gimbal interval from the drone's camera model.
+control::ControllerSettings controller_settings(const DroneSpec& s) {
+  control::ControllerSettings c = s.control;
+  c.model.has_gimbal = s.model.tilt.max > s.model.tilt.min;
+  c.model.gimbal_min = s.model.tilt.min;
+  c.model.gimbal_max = s.model.tilt.max;
+  return c;
+}
+
+}  // namespace
+
+void validate(const DroneSpec& s) {
+  geometry::validate(s.model.camera);
+  geometry::validate(s.model.tilt);
+  if (!(s.model.safety_distance > 0 && std::isfinite(s.model.safety_distance)))
+    fail(Status::InvalidArgument, "safety_distance must be > 0 metres, got ", s.model.safety_distance);
+  if (!(s.radius > 0 && std::isfinite(s.radius))) fail(Status::InvalidArgument, "radius must be > 0 metres, got ", s.radius);
+  if (!(s.limits.max_speed > 0 && std::isfinite(s.limits.max_speed)))
+    fail(Status::InvalidArgument, "max_speed must be > 0 m/s, got ", s.limits.max_speed);
+  if (!(s.limits.max_acceleration > 0 && std::isfinite(s.limits.max_acceleration)))
+    fail(Status::InvalidArgument, "max_acceleration must be > 0 m/s^2, got ", s.limits.max_acceleration);
+  if (s.role != Role::Master && s.role != Role::Slave)
+    fail(Status::InvalidArgument, "role must be 0 (master) or 1 (slave), got ", static_cast<int>(s.role));
+  control::validate(controller_settings(s));
+}
+
+Id Director::add_drone(const DroneSpec& spec, const DroneState& initial) {
+  validate(spec);
+  if (!finite_state(initial)) fail(Status::InvalidArgument, "initial drone state is not finite");
+  Drone d;
+  d.spec = spec;
+  d.state = initial;
+  d.hold = initial.position;
+  d.out.goal = initial.position;
+  d.out.goal_yaw = initial.yaw;
+  d.controller = std::make_shared<control::TrackingController>(controller_settings(spec));
+  // One master at a time: the first drone is it unless it asks to be a slave.
+  if (spec.role == Role::Master && master().index != 0) d.spec.role = Role::Slave;
+  return drones_.add(std::move(d));
+}
+
+void Director::remove_drone(Id id) { drones_.remove(id); }
+
+Id Director::add_target(const Target& t) {
+  if (!geometry::finite(t.position) || !std::isfinite(t.yaw) || !geometry::finite(t.velocity))
+    fail(Status::InvalidArgument, "target pose is not finite");
+  return targets_.add(t);
+}
+
+void Director::remove_target(Id id) { targets_.remove(id); }
+
+void Director::set_target(Id id, const Target& t) {
+  Target& dst = targets_.get(id);
+  if (!geometry::finite(t.position) || !std::isfinite(t.yaw) || !geometry::finite(t.velocity))
+    fail(Status::InvalidArgument, "target {index ", id.index, "} pose is not finite");
+  dst = t;
+}
+
+void Director::check_view(const ViewRequest& v) const {
+  if (v.target_count != 1 && v.target_count != 2)
+    fail(Status::InvalidArgument, "target_count must be 1 or 2, got ", v.target_count);
+  for (int i = 0; i < v.target_count; ++i) {
+    (void)targets_.get(v.targets[i]);  // throws UnknownId naming the target
+    if (!(std::abs(v.screen[i].x()) <= 1 && std::abs(v.screen[i].y()) <= 1))
+      fail(Status::InvalidArgument, "screen[", i, "] must lie in [-1,1]^2, got (", v.screen[i].x(), ", ", v.screen[i].y(), ")");
+  }
+  if (v.target_count == 2 && v.targets[0] == v.targets[1])
+    fail(Status::InvalidArgument, "the two framed targets are the same target");
+  if (!(std::abs(v.phi) <= 1)) fail(Status::InvalidArgument, "phi must be in [-1, 1], got ", v.phi);
+  if (!(std::abs(v.theta) <= 1)) fail(Status::InvalidArgument, "theta must be in [-1, 1], got ", v.theta);
+  if (!(v.occlusion_weight >= 0 && v.occlusion_weight <= 1))
+    fail(Status::InvalidArgument, "occlusion_weight must be in [0, 1], got ", v.occlusion_weight);
+  if (v.target_count == 1 && !(v.distance > 0 && std::isfinite(v.distance)))
+    fail(Status::InvalidArgument, "distance must be > 0 metres, got ", v.distance);
+}
+
+Vec3 Director::viewpoint(const Drone& d) const {
+  const ViewRequest& v = d.view;
+  const double d_s = d.spec.model.safety_distance;
+  if (v.target_count == 1) {
+    const Target& t = targets_.get(v.targets[0]);
+    // The DTS sphere never comes closer than d_S: a shorter distance is raised to it.
+    return toric::dts_to_world(toric::OneTarget{t.position, t.yaw, d_s}, {std::max(v.distance, d_s), v.phi, v.theta});
+  }
+  const auto& cam = d.spec.model.camera;
+  const double alpha = toric::alpha_from_screen(v.screen[0], v.screen[1], cam.fov_h, cam.aspect);
+  return toric::dts_to_world(toric::TwoTargets{targets_.get(v.targets[0]).position, targets_.get(v.targets[1]).position, d_s},
+                             {alpha, v.phi, v.theta});
+}
+
+void Director::request_framing(Id id, const ViewRequest& view) {
+  Drone& d = drones_.get(id);
+  check_view(view);
+  d.view = view;
+  (void)viewpoint(d);  // degenerate target layouts fail here, at request time
+  d.mode = Mode::Framing;
+  d.frames_targets = true;
+  d.needs_plan = true;
+  d.out.replans = 0;
+}
+
+void Director::request_sketch(Id id, std::vector<Vec3> points, const ViewRequest* framed) {
+  Drone& d = drones_.get(id);
+  if (points.size() < 2) fail(Status::InvalidArgument, "a sketch needs at least 2 points, got ", points.size());
+  for (size_t i = 0; i < points.size(); ++i)
+    if (!geometry::finite(points[i])) fail(Status::InvalidArgument, "sketch point ", i, " is not finite");
+  if (framed) {
+    check_view(*framed);
+    d.view = *framed;
+  }
+  d.frames_targets = framed != nullptr;
+  d.sketch = std::move(points);
+  d.mode = Mode::Sketch;
+  d.needs_plan = true;
+  d.out.replans = 0;
+}
+
+void Director::request_hold(Id id) {
+  Drone& d = drones_.get(id);
+  d.mode = Mode::Idle;
+  d.hold = d.state.position;
+  d.follower.reset();
+  d.curve.reset();
+  d.path = {};
+}
+
+void Director::set_speed_input(Id id, double speed) {
+  Drone& d = drones_.get(id);
+  if (!std::isfinite(speed)) fail(Status::InvalidArgument, "speed is not finite");
+  // Clamped, as the paper clamps the user's input, so the path stays feasible.
+  d.speed_input = std::clamp(speed, 0.0, d.spec.limits.max_speed);
+}
+
+Id Director::master() const {
+  Id m;
+  drones_.for_each([&](Id id, const Drone& d) {
+    if (m.index == 0 && d.spec.role == Role::Master) m = id;
+  });
+  return m;
+}
+
+void Director::make_master(Id id) {
+  Drone& next = drones_.get(id);
+  drones_.for_each([](Id, Drone& d) { d.spec.role = Role::Slave; });
+  next.spec.role = Role::Master;
+}
+
+void Director::step(const World& world, double dt, const std::vector<Tracked>& tracked) {
+  if (!(dt > 0 && dt <= 1.0)) fail(Status::InvalidArgument, "dt must be in (0, 1] seconds, got ", dt);
+  for (size_t i = 0; i < tracked.size(); ++i)
+    if (!finite_state(tracked[i].state)) fail(Status::InvalidArgument, "tracked state ", i, " is not finite");
+  for (const auto& t : tracked) (void)drones_.get(t.id);  // all ids valid before anything changes
+  for (const auto& t : tracked) {
+    Drone& d = drones_.get(t.id);
+    d.state = t.state;
+  }
+  if (world.map && world.tags && world.scene) world.tags->update(*world.map, world.scene->obstacles());
+  drones_.for_each([&](Id, Drone& d) { update_drone(world, d, dt); });
+}
+
+void Director::update_drone(const World& w, Drone& d, double dt) {
+  d.out.replanned = false;
+  d.out.planning_ms = d.out.smoothing_ms = 0;
+  d.out.mode = d.mode;
+  d.since_plan += dt;
+  if (d.mode == Mode::Framing) {
+    d.out.viewpoint = viewpoint(d);
+    const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&
+                            d.since_plan >= settings_.min_replan_interval;
+    if (goal_moved) d.needs_plan = true;
+  }
+  if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
+      !d.needs_plan && d.since_plan >= settings_.min_replan_interval) {
+    // Only the part still ahead matters: a moving obstacle behind the drone is no reason to replan.
+    const auto validity = plan::check_path(plan::PlanInputs{*w.map, *w.tags, *w.scene}, d.path);
+    if (!validity.valid) {
+      const double done = d.follower ? d.follower->last().closest_u / std::max(1e-9, d.follower->last().length) : 0.0;
+      const double bad_at = static_cast<double>(validity.first_bad_segment + 1) / std::max<size_t>(1, d.path.points.size() - 1);
+      if (bad_at >= done) d.needs_plan = true;
+    }
+  }
+  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) plan(w, d);
+  follow(w, d, dt);
+}
+
+}  // namespace dronecine::director

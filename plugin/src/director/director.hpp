@@ -1,0 +1,94 @@
+#pragma once
+// The per-session state machine dc_step drives (paper section 3): for each drone its mode,
+// its path and trajectory, replanning when the remaining path would collide with a moving
+// obstacle or when the targets moved enough to change the framing goal, and the command
+// that steers it along its trajectory.
+#include <vector>
+
+#include "director/drone.hpp"
+#include "plan/planner.hpp"
+#include "roadmap/dynamic_tags.hpp"
+#include "roadmap/roadmap.hpp"
+#include "scene/scene.hpp"
+
+namespace dronecine::director {
+
+struct Target {
+  Vec3 position = Vec3::Zero();  // the framed point (head), world frame
+  double yaw = 0;                // facing, radians (0 faces +Y)
+  Vec3 velocity = Vec3::Zero();
+};
+
+struct DirectorSettings {
+  // The framing goal moved this far from the planned viewpoint: plan again (metres). Below
+  // it the drone tracks the moving goal directly at the end of its path.
+  double replan_distance = 0.75;
+  // Replans at most this often (seconds): a target walking steadily would otherwise trigger
+  // a plan every frame.
+  double min_replan_interval = 0.5;
+  // Framing mode cruises at this fraction of the drone's speed limit along its path.
+  double framing_speed_fraction = 0.6;
+  // Closer than this to the end of the path the drone tracks the live viewpoint (metres).
+  double end_capture = 0.3;
+};
+
+// What a step reads besides the drones: the static scene with its obstacles, and the
+// roadmap with its tags (nullptr: no roadmap, requests then fly straight lines if free).
+struct World {
+  const scene::Scene* scene = nullptr;
+  const roadmap::Roadmap* map = nullptr;
+  roadmap::Tags* tags = nullptr;
+};
+
+struct Tracked {
+  Id id;
+  DroneState state;
+};
+
+class Director {
+ public:
+  Id add_drone(const DroneSpec& spec, const DroneState& initial);
+  void remove_drone(Id id);
+  Drone& drone(Id id) { return drones_.get(id); }
+  const Drone& drone(Id id) const { return drones_.get(id); }
+  int drone_count() const { return drones_.count(); }
+
+  Id add_target(const Target& t);
+  void remove_target(Id id);
+  void set_target(Id id, const Target& t);
+  const Target& target(Id id) const { return targets_.get(id); }
+
+  void request_framing(Id drone, const ViewRequest& view);
+  void request_sketch(Id drone, std::vector<Vec3> points, const ViewRequest* framed);
+  void request_hold(Id drone);
+  void set_speed_input(Id drone, double speed);
+  // Master/slave switch (section 7): the master becomes a slave and `drone` the master.
+  void make_master(Id drone);
+  Id master() const;
+
+  // Advances every drone by dt with the tracker's states (drones not listed keep their
+  // last state). Outputs are in drone index order, as for_each visits them.
+  void step(const World& world, double dt, const std::vector<Tracked>& tracked);
+  template <typename F>
+  void for_each_drone(F&& f) const { drones_.for_each(f); }
+  template <typename F>
+  void for_each_drone(F&& f) { drones_.for_each(f); }
+
+  DirectorSettings& settings() { return settings_; }
+  // Where a view request puts the drone for the targets' current poses.
+  Vec3 viewpoint(const Drone& d) const;
+
+ private:
+  void check_view(const ViewRequest& v) const;
+  void update_drone(const World& w, Drone& d, double dt);
+  void plan(const World& w, Drone& d);
+  void follow(const World& w, Drone& d, double dt);
+  void orient(Drone& d, const Vec3& eye);
+
+  common::SlotMap<Drone> drones_{"drone"};
+  common::SlotMap<Target> targets_{"target"};
+  plan::Planner planner_;
+  DirectorSettings settings_;
+};
+
+}  // namespace dronecine::director

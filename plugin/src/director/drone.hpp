@@ -1,0 +1,94 @@
+#pragma once
+// The director's view of one drone: what it is (spec), where the tracker says it is (state),
+// what the user asked of it (request) and what it is doing about it (plan, curve, follower).
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "common/slot_map.hpp"
+#include "control/tracking_controller.hpp"
+#include "geometry/camera.hpp"
+#include "plan/path.hpp"
+#include "trajectory/follower.hpp"
+#include "trajectory/smoother.hpp"
+
+namespace dronecine::director {
+
+using geometry::Vec2;
+using geometry::Vec3;
+using Id = common::SlotId;
+
+enum class Role : int { Master = 0, Slave = 1 };
+enum class Mode : int { Idle = 0, Framing = 1, Sketch = 2, Manual = 3 };
+
+struct DroneSpec {
+  geometry::DroneModel model;          // camera, gimbal tilt interval, safety distance to targets
+  double radius = 0.35;                // metres: hull plus tracking error (paper: < 0.4 m)
+  trajectory::DynamicLimits limits;    // speed / acceleration the planner's curves respect
+  // Autopilot response and command scaling (max tilt, vertical speed, yaw rate) and LQR
+  // weights; its gimbal interval is taken from model.tilt.
+  control::ControllerSettings control;
+  Role role = Role::Master;
+};
+void validate(const DroneSpec& s);
+
+struct DroneState {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double roll = 0, pitch = 0, yaw = 0, tilt = 0;
+};
+
+// What a framing request asks: targets, their screen positions, the view angle (phi, theta
+// of the DTS) and for one target the distance (the DTS sphere radius).
+struct ViewRequest {
+  int target_count = 2;
+  Id targets[2];
+  Vec2 screen[2] = {Vec2(-1.0 / 3, 0), Vec2(1.0 / 3, 0)};
+  double distance = 3.0;
+  double phi = 0.1, theta = 0.5;
+  double occlusion_weight = 0.5;  // w_o of the tau-space metric
+};
+
+// AR.Drone 2.0-shaped command: fractions in [-1, 1], plus the gimbal tilt (radians).
+struct Command {
+  double roll = 0, pitch = 0, vertical_speed = 0, yaw_rate = 0;
+  double tilt = 0;
+};
+
+struct DroneOutput {
+  Command command;
+  Mode mode = Mode::Idle;
+  plan::PlanStatus plan_status = plan::PlanStatus::NoPath;
+  trajectory::SmoothStatus smooth_status = trajectory::SmoothStatus::NotOptimised;
+  bool replanned = false;     // a new path was planned this step
+  int replans = 0;            // since the request
+  Vec3 goal = Vec3::Zero();   // the reference point the controller tracks, world frame
+  Vec3 goal_velocity = Vec3::Zero();
+  double goal_yaw = 0, goal_tilt = 0;
+  Vec3 viewpoint = Vec3::Zero();  // where the request wants the drone (end of the path)
+  double progress = 0;            // fraction of the path's arc length done
+  double orientation_residual = 0;  // mean screen error of the framed targets, normalised units
+  double planning_ms = 0, smoothing_ms = 0;  // spent this step
+};
+
+struct Drone {
+  DroneSpec spec;
+  DroneState state;
+  Mode mode = Mode::Idle;
+  ViewRequest view;
+  bool frames_targets = false;  // sketch mode: keep the view request's targets framed
+  std::vector<Vec3> sketch;
+  double speed_input = 1.0;     // m/s along sketch paths
+  // What is being flown.
+  plan::Path path;
+  std::shared_ptr<const trajectory::PiecewiseQuintic> curve;
+  std::unique_ptr<trajectory::TimeFreeFollower> follower;
+  Vec3 planned_viewpoint = Vec3::Zero();
+  double since_plan = 1e9;  // seconds since the last plan
+  bool needs_plan = false;
+  DroneOutput out;
+  std::shared_ptr<const control::TrackingController> controller;
+  Vec3 hold = Vec3::Zero();  // idle: where it hovers
+};
+
+}  // namespace dronecine::director
