@@ -105,8 +105,13 @@ TEST_P(ToricSweep, SurfaceIsC1AtJunctions) {
       EXPECT_NEAR(an_l.dot(an_r), 1.0, 1e-5);
       EXPECT_NEAR(an_l.dot(left), 1.0, 1e-5);
       // Position continuity: J(e) = |X(w+e) - X(w-e)| ~ gap + 2 e |X'|, so 2 J(e) - J(2e) ~ gap.
+      // At tiny alpha the toric circle (radius r) meets the rays from M at a grazing angle ~alpha,
+      // which amplifies its rounding (~r * 1e-16) by 1/alpha: hence the r / alpha term.
       const auto jump = [&](double e) { return (s.section_point(wj + e) - s.section_point(wj - e)).norm(); };
-      EXPECT_LT(std::abs(2 * jump(1e-10) - jump(2e-10)), 1e-9 * std::max(1.0, x0.norm()));
+      const double tol = 1e-9 * std::max(1.0, x0.norm()) + 1e-13 * s.toric_radius() / s.alpha();
+      EXPECT_LT(std::abs(2 * jump(1e-10) - jump(2e-10)), tol)
+          << "alpha " << s.alpha() << " max " << max_alpha(t) << " d " << s.separation() << " ds " << t.d_s << " wj " << wj
+          << " speed " << s.section_tangent(wj).norm() << " J " << jump(1e-10) << " " << jump(2e-10);
     }
   }
 }
