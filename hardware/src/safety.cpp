@@ -48,13 +48,16 @@ SafetySupervisor::SafetySupervisor(SafetyConfig config) : config_(config) {
     throw std::invalid_argument("SafetyConfig.geofence " + vec(f.min) + " .. " + vec(f.max) +
                                 " must be finite and larger than twice the margin " + std::to_string(config_.fence_margin) +
                                 " m on every axis");
-  for (double v : {config_.fence_lookahead, config_.fence_land_after, config_.stale_hover_after, config_.lost_land_after})
+  for (double v : {config_.fence_lookahead, config_.brake_deceleration, config_.floor_tolerance, config_.fence_land_after, config_.stale_hover_after, config_.lost_land_after})
     if (!std::isfinite(v) || v <= 0)
       throw std::invalid_argument("SafetyConfig: lookahead and timeouts must be positive, got " + std::to_string(v));
   if (!std::isfinite(config_.fence_margin) || config_.fence_margin < 0)
     throw std::invalid_argument("SafetyConfig.fence_margin must be >= 0, got " + std::to_string(config_.fence_margin));
   inner_.min = f.min.array() + config_.fence_margin;
   inner_.max = f.max.array() - config_.fence_margin;
+  inner_.min.z() = f.min.z() - config_.floor_tolerance;
+  outer_ = f;
+  outer_.min.z() -= config_.floor_tolerance;
 }
 
 void SafetySupervisor::panic(const std::string& why) {
@@ -70,7 +73,8 @@ SafetyDecision SafetySupervisor::tracking(PerDrone& d, const DroneObservation& o
   const std::string what = obs.last_pose_time ? "no tracker pose for " : "never tracked, for ";
   if (age > config_.lost_land_after)
     return decide(SafetyAction::Land, SafetyReason::TrackingLost, what + std::to_string(age) + " s: landing");
-  if (age > config_.stale_hover_after)
+  // A drone never tracked has no known position: it gets no planner commands at all.
+  if (age > config_.stale_hover_after || !obs.last_pose_time)
     return decide(SafetyAction::Hover, SafetyReason::TrackingStale, what + std::to_string(age) + " s: hovering");
   return {};
 }
@@ -78,7 +82,7 @@ SafetyDecision SafetySupervisor::tracking(PerDrone& d, const DroneObservation& o
 SafetyDecision SafetySupervisor::fence(PerDrone& d, const DroneObservation& obs, double now) const {
   if (!obs.position.allFinite() || !obs.velocity.allFinite())
     return decide(SafetyAction::Land, SafetyReason::OutsideFence, "non-finite tracked state " + vec(obs.position));
-  if (!config_.geofence.contains(obs.position))
+  if (!outer_.contains(obs.position))
     return decide(SafetyAction::Land, SafetyReason::OutsideFence,
                   "position " + vec(obs.position) + " is outside the geofence: landing");
   if (!inner_.contains(obs.position)) {
@@ -91,10 +95,11 @@ SafetyDecision SafetySupervisor::fence(PerDrone& d, const DroneObservation& obs,
                   "position " + vec(obs.position) + " is inside the fence margin: hovering");
   }
   d.outside_since.reset();
-  const Eigen::Vector3d ahead = obs.position + obs.velocity * config_.fence_lookahead;
+  const Eigen::Vector3d ahead = obs.position + obs.velocity * config_.fence_lookahead +
+                                obs.velocity * obs.velocity.norm() / (2 * config_.brake_deceleration);
   if (!inner_.contains(ahead))
     return decide(SafetyAction::Hover, SafetyReason::PredictedFenceBreach,
-                  "predicted position " + vec(ahead) + " leaves the geofence: hovering");
+                  "predicted stopping point " + vec(ahead) + " leaves the geofence: hovering");
   return {};
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // The last word before a command reaches a drone, whatever the planner asked for:
-//  - geofence: the scene bounds shrunk by a margin. Predicted breach (position + velocity *
-//    lookahead) or a breach of the margin -> hover; outside for fence_land_after, or outside
-//    the bounds themselves -> land.
+//  - geofence: the scene bounds shrunk by a margin (not at the floor, where drones take off
+//    and land). A predicted stopping point outside it (reaction time plus braking distance at
+//    the drone's deceleration) or a breach of the margin -> hover; in the margin for
+//    fence_land_after, or outside the bounds themselves -> land.
 //  - tracking: no pose for stale_hover_after (100 ms) -> hover; for lost_land_after -> land.
+//    A drone never tracked hovers from its first check and lands after lost_land_after.
 //  - link loss -> land. Operator panic -> every drone lands.
 // Land decisions latch per drone until reset(), so a drone that lost tracking does not take
 // the planner's commands again because one pose came back.
@@ -26,7 +28,9 @@ struct Box {
 struct SafetyConfig {
   Box geofence;                    // metres, world frame; usually the scene bounds
   double fence_margin = 0.3;       // m; AR.Drone 2.0 with hull is about 0.52 m across
-  double fence_lookahead = 0.5;    // s; about the time the drone needs to brake from 1 m/s
+  double fence_lookahead = 0.3;    // s; reaction: command latency plus the attitude response
+  double brake_deceleration = 2.0; // m/s^2; g * tan(12 deg), the AR.Drone's default max tilt
+  double floor_tolerance = 0.1;    // m below the floor still "inside" (tracking noise on the ground)
   double fence_land_after = 1.0;   // s outside the margin before giving up and landing
   double stale_hover_after = 0.1;  // s; the 100 ms
   double lost_land_after = 1.0;    // s
@@ -75,7 +79,7 @@ class SafetySupervisor {
   SafetyDecision tracking(PerDrone& d, const DroneObservation& obs, double now) const;
 
   SafetyConfig config_;
-  Box inner_;
+  Box inner_, outer_;
   bool panicked_ = false;
   std::string panic_reason_;
   std::map<int, PerDrone> drones_;
