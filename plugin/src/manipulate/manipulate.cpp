@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "manipulate/aim.hpp"
+#include "orientation/feasible_orientation.hpp"
 #include "toric/toric_surface.hpp"
 
 namespace dronecine::manipulate {
@@ -16,6 +17,8 @@ using geometry::kPi;
 
 // Below this a feature counts as kept exactly (radians of roll, or of tilt clamped away).
 constexpr double kExactAngle = 1e-6;
+// Mean screen error (normalised units) below which a framing counts as kept exactly.
+constexpr double kExactScreen = 1e-6;
 // Cost of a surface point where the roll-free orientation is undefined (a target at the eye).
 constexpr double kUndefinedCost = 1e6;
 
@@ -51,15 +54,13 @@ toric::DtsCoord fold(toric::DtsCoord c) {
   return c;
 }
 
-// Yaw and tilt of the roll-free orientation keeping both start screen positions, roll dropped
-// and tilt clamped.
+// Feasible orientation (Algorithm 1, orientation module) keeping both start screen positions
+// as well as zero roll allows.
 void aim_two(const Request& r, const Vec3& p, const Vec2& sa, const Vec2& sb, Result& out) {
-  const auto R = roll_free_rotation(r.drone.camera, p, r.targets[0], r.targets[1], sa, sb);
-  if (!R) fail(Status::Degenerate, "no orientation frames both targets from (", p.x(), ", ", p.y(), ", ", p.z(), ")");
-  const Vec2 yp = yaw_pitch_of(*R);
-  const double tilt = r.drone.tilt.clamp(yp.y());
-  out.exact = out.exact && std::abs(roll_of(*R)) < kExactAngle && std::abs(tilt - yp.y()) < kExactAngle;
-  out.pose = pose_at(p, yp.x(), tilt);
+  const Vec2 desired[2] = {sa, sb};
+  const auto o = orientation::solve_orientation(p, r.targets, desired, r.drone.camera, r.drone.tilt);
+  out.exact = out.exact && o.mean_screen_error < kExactScreen;
+  out.pose = pose_at(p, o.orientation.yaw, o.orientation.tilt);
 }
 
 void aim_selected(const Request& r, const Vec3& p, const Vec2& s, Result& out) {
@@ -67,6 +68,22 @@ void aim_selected(const Request& r, const Vec3& p, const Vec2& s, Result& out) {
   if (!yt) fail(Status::Degenerate, "the drone position coincides with the selected target");
   out.exact = out.exact && yt->exact;
   out.pose = pose_at(p, yt->yaw, yt->tilt);
+}
+
+// The closest-convex surface (toric::closest_convex) of some alpha that passes through p:
+// the fixed point alpha = alpha of p on closest_convex(t, alpha).
+std::optional<toric::TwoTargets> convex_leaf(const toric::TwoTargets& t, const Vec3& p) {
+  constexpr int kIterations = 60;
+  constexpr double kAlphaTol = 1e-13;  // radians: double precision on the fixed point
+  double alpha = toric::world_to_dts(t, p).alpha;
+  for (int i = 0; i < kIterations; ++i) {
+    const toric::TwoTargets tc = toric::closest_convex(t, alpha);
+    if (!toric::in_dts(tc, p, 1e-6)) return std::nullopt;
+    const double next = toric::world_to_dts(tc, p).alpha;
+    if (std::abs(next - alpha) < kAlphaTol) return tc;
+    alpha = next;
+  }
+  return std::nullopt;
 }
 
 Result view_angle(const Request& r) {
@@ -84,10 +101,11 @@ Result view_angle(const Request& r) {
   const Vec2 sa = screen_of(r.drone.camera, r.start, t.a), sb = screen_of(r.drone.camera, r.start, t.b);
   const toric::DtsCoord c0 = toric::world_to_dts(t, r.start.position);
   // Paper section 5: a concave (#1) surface makes the nearer target's size jump near the
-  // alignment; the closest convex surface (#3) keeps the motion C1. A start inside the grown
-  // safety cap is not on that surface, so it keeps its own (reversibility first).
-  const toric::TwoTargets convex = toric::closest_convex(t, c0.alpha);
-  const toric::TwoTargets& surface = toric::in_dts(convex, r.start.position, 1e-6) ? convex : t;
+  // alignment; the closest convex surface (#3) keeps the motion C1. The leaf of that convex
+  // family through the start is found from the start alone, so an inverse step finds the same
+  // leaf again; a start with no such leaf keeps its own surface.
+  const auto leaf = convex_leaf(t, r.start.position);
+  const toric::TwoTargets& surface = leaf ? *leaf : t;
   toric::DtsCoord c = toric::world_to_dts(surface, r.start.position);
   c.phi += d.x(), c.theta += d.y();
   aim_two(r, toric::dts_to_world(surface, fold(c)), sa, sb, out);
@@ -134,11 +152,16 @@ Result position(const Request& r, const Vertical& v) {
   const toric::TwoTargets t{r.targets[0], r.targets[1], r.drone.safety_distance};
   Vec2 s[2] = {screen_of(r.drone.camera, r.start, t.a), screen_of(r.drone.camera, r.start, t.b)};
   s[r.selected] = r.value;
-  const double wanted = toric::alpha_from_screen(s[0], s[1], r.drone.camera.fov_h, r.drone.camera.aspect);
+  const toric::DtsCoord c0 = toric::world_to_dts(t, r.start.position);
+  // The surface searched is the start's, shifted by the change of the targets' screen angle:
+  // on the toric part that is the surface of the new angle; on a safety replacement (where the
+  // DTS alpha is not the seen angle) an unchanged composition keeps the start's surface.
+  const auto& cam = r.drone.camera;
+  const double seen = toric::alpha_from_screen(screen_of(cam, r.start, t.a), screen_of(cam, r.start, t.b), cam.fov_h, cam.aspect);
+  const double wanted = c0.alpha + toric::alpha_from_screen(s[0], s[1], cam.fov_h, cam.aspect) - seen;
   const double alpha = std::clamp(wanted, toric::kMinAlpha, toric::max_alpha(t));
   out.exact = std::abs(alpha - wanted) < kExactAngle;
   const toric::TwoTargetSurface surf(t, alpha);
-  const toric::DtsCoord c0 = toric::world_to_dts(t, r.start.position);
   const double axis_z = 0.5 * (t.a.z() + t.b.z());
   const ForbiddenEllipse above = forbidden(surf, v.ceiling - r.drone_radius - axis_z);
   const ForbiddenEllipse below = forbidden(surf, axis_z - v.floor - r.drone_radius);
@@ -147,7 +170,10 @@ Result position(const Request& r, const Vertical& v) {
   const CurveMinimum best =
       minimise_on_curve(curve, [&](const PhiTheta& pt) { return position_cost(r, surf, s[0], s[1], v, pt); });
   aim_selected(r, surf.point(best.point.phi, best.point.theta), r.value, out);
-  out.exact = out.exact && best.cost < kExactAngle * kExactAngle;
+  // Behind a target (safety replacements) a zero-roll point may still miss the other target.
+  const int other = 1 - r.selected;
+  const Vec2 shown = geometry::project(cam, out.pose, r.targets[other]).xy;
+  out.exact = out.exact && (shown - s[other]).norm() < kExactScreen * 1e3;
   return out;
 }
 
