@@ -7,6 +7,7 @@
 #include "common/error.hpp"
 #include "orientation/feasible_orientation.hpp"
 #include "toric/drone_toric_space.hpp"
+#include "toric/toric_surface.hpp"
 
 namespace dronecine::director {
 
@@ -104,9 +105,12 @@ Vec3 Director::viewpoint(const Drone& d) const {
     return toric::dts_to_world(toric::OneTarget{t.position, t.yaw, d_s}, {std::max(v.distance, d_s), v.phi, v.theta});
   }
   const auto& cam = d.spec.model.camera;
-  const double alpha = toric::alpha_from_screen(v.screen[0], v.screen[1], cam.fov_h, cam.aspect);
-  return toric::dts_to_world(toric::TwoTargets{targets_.get(v.targets[0]).position, targets_.get(v.targets[1]).position, d_s},
-                             {alpha, v.phi, v.theta});
+  const toric::TwoTargets tt{targets_.get(v.targets[0]).position, targets_.get(v.targets[1]).position, d_s};
+  // Targets walking close together make the requested angle unreachable at the safety
+  // distance: the framing then widens slightly instead of the step failing.
+  const double alpha = std::min(toric::alpha_from_screen(v.screen[0], v.screen[1], cam.fov_h, cam.aspect),
+                                0.999 * toric::max_alpha(tt));
+  return toric::dts_to_world(tt, {alpha, v.phi, v.theta});
 }
 
 void Director::request_framing(Id id, const ViewRequest& view) {

@@ -1,0 +1,156 @@
+#include "coordinate/coordinator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/error.hpp"
+#include "orientation/feasible_orientation.hpp"
+#include "scene/scene.hpp"
+
+namespace dronecine::coordinate {
+
+namespace {
+
+// Screen positions a framing's orientation aims for: two targets symmetric about the
+// centre on the horizontal midline, one target slightly above the centre (head room).
+std::vector<geometry::Vec2> framing_screen(const framing::Framing& f, const geometry::CameraModel& cam) {
+  if (f.target_count == 1) return {geometry::Vec2(0, 0.15)};
+  // Each target half the framing's alpha off the optical axis.
+  const double x = std::tan(0.5 * f.alpha.centre()) / geometry::tan_half_fov_h(cam);
+  const double sx = std::min(x, 0.9);
+  return {geometry::Vec2(-sx, 0), geometry::Vec2(sx, 0)};
+}
+
+}  // namespace
+
+CoordinationProblem::CoordinationProblem(const framing::FramingLibrary& library, std::vector<CoordDrone> drones,
+                                         const std::array<TargetPose, 2>& targets, int target_count,
+                                         const scene::Scene* scene, const PathCost& cost,
+                                         const CoordinationSettings& settings)
+    : drones_(std::move(drones)), s_(settings) {
+  if (target_count != 1 && target_count != 2) fail(Status::InvalidArgument, "target_count must be 1 or 2, got ", target_count);
+  for (size_t d = 0; d < drones_.size(); ++d)
+    if (drones_[d].master) {
+      if (master_ >= 0) fail(Status::InvalidArgument, "more than one master drone (", master_, " and ", d, ")");
+      master_ = static_cast<int>(d);
+      master_frustum_ = geometry::make_frustum(drones_[d].model.camera, drones_[d].master_pose);
+    }
+  candidates_.resize(drones_.size());
+  for (int d = 0; d < drone_count(); ++d) add_candidates(d, library, targets, target_count, scene, cost);
+}
+
+void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& library,
+                                         const std::array<TargetPose, 2>& targets, int target_count,
+                                         const scene::Scene* scene, const PathCost& cost) {
+  const CoordDrone& drone = drones_[d];
+  const Vec3 mid = target_count == 2 ? Vec3(0.5 * (targets[0].position + targets[1].position)) : targets[0].position;
+  if (drone.master) {
+    Candidate c;
+    c.destination = drone.master_pose.position;
+    c.pose = drone.master_pose;
+    c.frustum = master_frustum_;
+    c.view_dir = (mid - c.destination).normalized();
+    candidates_[d].push_back(c);
+    return;
+  }
+  for (size_t f = 0; f < library.framings.size(); ++f) {
+    const framing::Framing& fr = library.framings[f];
+    if (fr.target_count > target_count) continue;
+    Candidate c;
+    c.framing = static_cast<int>(f);
+    try {
+      const FramingInstance inst(fr, targets, drone.model.safety_distance);
+      Vec3 u = Vec3::Constant(0.5);
+      if (master_ >= 0) {
+        c.in_master_view = classify(inst, master_frustum_).visibility;
+        // Partly seen by the master: aim for the centre of the largest part it cannot see.
+        if (c.in_master_view != Visibility::NotVisible)
+          if (auto free = largest_free_part(inst, master_frustum_)) u = *free;
+      }
+      c.destination = inst.at(u);
+      std::vector<Vec3> pts;
+      if (fr.target_count == 1) pts.push_back(targets[fr.subject].position);
+      else pts = {targets[0].position, targets[1].position};
+      const auto want = framing_screen(fr, drone.model.camera);
+      const auto o = orientation::solve_orientation(c.destination, pts, want, drone.model.camera, drone.model.tilt);
+      c.pose.position = c.destination;
+      c.pose.yaw = o.orientation.yaw;
+      c.pose.tilt = o.orientation.tilt;
+      c.frustum = geometry::make_frustum(drone.model.camera, c.pose);
+      Vec3 aim = Vec3::Zero();
+      for (const auto& p : pts) aim += p;
+      c.view_dir = (aim / static_cast<double>(pts.size()) - c.destination).normalized();
+    } catch (const Error&) {
+      c.valid = false;  // e.g. targets too close for this framing: never chosen
+    }
+    if (c.valid && scene) c.collides = scene->sphere_collides(c.destination, drone.radius);
+    if (c.valid) c.cost = cost ? cost(d, drone.position, c.destination) : (c.destination - drone.position).norm();
+    if (!std::isfinite(c.cost)) c.collides = true;  // unreachable: as bad as inside a wall
+    candidates_[d].push_back(c);
+  }
+}
+
+int CoordinationProblem::candidate_of_framing(int d, int framing) const {
+  for (int c = 0; c < candidate_count(d); ++c)
+    if (candidates_[d][c].framing == framing) return c;
+  return -1;
+}
+
+std::vector<int> CoordinationProblem::current_assignment() const {
+  std::vector<int> a(drones_.size(), -1);
+  for (int d = 0; d < drone_count(); ++d) a[d] = drones_[d].master ? 0 : candidate_of_framing(d, drones_[d].framing);
+  return a;
+}
+
+std::vector<Conflict> CoordinationProblem::pair_conflicts(int a, int ca, int b, int cb) const {
+  std::vector<Conflict> out;
+  const Candidate& A = candidates_[a][ca];
+  const Candidate& B = candidates_[b][cb];
+  if (!A.valid || !B.valid) return out;
+  if ((A.destination - B.destination).norm() < s_.min_drone_distance) out.push_back({ConflictKind::Collision, true, a, b});
+  const bool a_master = drones_[a].master, b_master = drones_[b].master;
+  if (a_master || b_master) {
+    // No drone in the master's shot (hard); the slave may see the master (soft).
+    const Candidate& slave = a_master ? B : A;
+    const int si = a_master ? b : a, mi = a_master ? a : b;
+    if (master_frustum_.contains(slave.destination) || slave.in_master_view == Visibility::Full)
+      out.push_back({ConflictKind::Visibility, true, mi, si});
+    if (slave.frustum.contains(drones_[mi].master_pose.position)) out.push_back({ConflictKind::Visibility, false, si, mi});
+  } else {
+    if (A.frustum.contains(B.destination)) out.push_back({ConflictKind::Visibility, false, a, b});
+    if (B.frustum.contains(A.destination)) out.push_back({ConflictKind::Visibility, false, b, a});
+  }
+  if (std::acos(std::clamp(A.view_dir.dot(B.view_dir), -1.0, 1.0)) < s_.min_view_angle)
+    out.push_back({ConflictKind::Angle, false, a, b});
+  return out;
+}
+
+double CoordinationProblem::pair_conflict(int a, int ca, int b, int cb) const {
+  double w = 0;
+  for (const auto& c : pair_conflicts(a, ca, b, cb)) w += c.hard ? s_.hard_weight : s_.soft_weight;
+  return w;
+}
+
+double CoordinationProblem::unary_conflict(int a, int ca) const {
+  const Candidate& c = candidates_[a][ca];
+  return !c.valid || c.collides ? s_.hard_weight : 0.0;
+}
+
+double CoordinationProblem::cost(int a, int ca) const { return candidates_[a][ca].cost / s_.cost_scale; }
+
+std::vector<Conflict> CoordinationProblem::conflicts(const std::vector<int>& assignment) const {
+  std::vector<Conflict> out;
+  for (int a = 0; a < drone_count(); ++a) {
+    if (assignment[a] < 0) continue;
+    if (unary_conflict(a, assignment[a]) > 0) out.push_back({ConflictKind::Collision, true, a, -1});
+    for (int b = a + 1; b < drone_count(); ++b) {
+      if (assignment[b] < 0) continue;
+      auto p = pair_conflicts(a, assignment[a], b, assignment[b]);
+      out.insert(out.end(), p.begin(), p.end());
+    }
+  }
+  return out;
+}
+
+}  // namespace dronecine::coordinate

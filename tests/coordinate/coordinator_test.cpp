@@ -1,0 +1,180 @@
+// Framing instances, region-vs-frustum classification and the coordination problem around
+// two actors, with hard conflicts checked independently of the coordinator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coordinate/coordinator.hpp"
+#include "orientation/feasible_orientation.hpp"
+#include "box_mesh.hpp"
+#include "scene/scene.hpp"
+
+using namespace dronecine;
+using namespace dronecine::coordinate;
+using geometry::Vec3;
+
+namespace {
+
+framing::FramingLibrary library() { return framing::load_framing_library(std::string(DC_SAMPLES_DIR) + "/framings.json"); }
+
+std::array<TargetPose, 2> actors() { return {TargetPose{Vec3(6, 6, 1.6), 0.0}, TargetPose{Vec3(8, 6, 1.6), 0.0}}; }
+
+geometry::DroneModel model() {
+  geometry::DroneModel m;
+  m.camera.fov_h = 78.0 * geometry::kPi / 180;
+  m.tilt = {-0.6, 0.2};
+  m.safety_distance = 1.0;
+  return m;
+}
+
+// Looks from eye at a point with the given horizontal FOV.
+geometry::Frustum frustum_at(const Vec3& eye, const Vec3& at, double fov) {
+  geometry::CameraModel cam;
+  cam.fov_h = fov;
+  geometry::DroneConfig q;
+  q.position = eye;
+  const Vec3 d = at - eye;
+  q.yaw = std::atan2(-d.x(), d.y());
+  q.tilt = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  return geometry::make_frustum(cam, q);
+}
+
+}  // namespace
+
+TEST(FramingInstance, CentreAndCornersLieInTheRegion) {
+  const auto lib = library();
+  for (const auto& f : lib.framings) {
+    const FramingInstance inst(f, actors(), 1.0);
+    EXPECT_TRUE(inst.contains(inst.centre())) << f.name;
+    for (const auto& c : inst.corners()) {
+      const double da = std::min((c - actors()[0].position).norm(), (c - actors()[1].position).norm());
+      if (f.target_count == 2) EXPECT_GE(da, 1.0 - 1e-9) << f.name << ": DTS keeps the safety distance";
+    }
+  }
+}
+
+TEST(FramingInstance, ClassifiesFullPartialAndNone) {
+  const auto lib = library();
+  const FramingInstance inst(lib.framings[lib.find("apex two-shot")], actors(), 1.0);
+  const Vec3 c = inst.centre();
+  // From far away, a wide lens sees the whole region.
+  const Vec3 far = c + (c - Vec3(7, 6, 1.6)).normalized() * 25 + Vec3(0, 0, 2);
+  EXPECT_EQ(classify(inst, frustum_at(far, c, 1.5)).visibility, Visibility::Full);
+  // Looking away from it: nothing.
+  EXPECT_EQ(classify(inst, frustum_at(far, far + (far - c), 1.5)).visibility, Visibility::NotVisible);
+  // A narrow lens aimed at one corner: part of it.
+  const auto r = classify(inst, frustum_at(far, inst.corners()[0], 0.05));
+  EXPECT_EQ(r.visibility, Visibility::Partial);
+  EXPECT_GT(r.inside_fraction, 0.0);
+  EXPECT_LT(r.inside_fraction, 1.0);
+  // Largest free part is outside the frustum.
+  const auto f = frustum_at(far, inst.corners()[0], 0.05);
+  auto u = largest_free_part(inst, f);
+  ASSERT_TRUE(u);
+  EXPECT_FALSE(f.contains(inst.at(*u)));
+  EXPECT_FALSE(largest_free_part(inst, frustum_at(far, c, 1.5)).has_value()) << "all of it is seen";
+}
+
+class CoordinationSweep : public ::testing::TestWithParam<int> {};
+
+TEST_P(CoordinationSweep, MinConflictLeavesNoHardConflict) {
+  const int n = GetParam();
+  const auto lib = library();
+  std::vector<CoordDrone> drones(n);
+  // The master films the apex two-shot from its region's centre.
+  const FramingInstance apex(lib.framings[lib.find("apex two-shot")], actors(), 1.0);
+  drones[0].master = true;
+  drones[0].model = model();
+  drones[0].master_pose.position = apex.centre();
+  const std::vector<Vec3> pts{actors()[0].position, actors()[1].position};
+  const std::vector<geometry::Vec2> want{{-0.3, 0}, {0.3, 0}};
+  const auto o = orientation::solve_orientation(apex.centre(), pts, want, drones[0].model.camera, drones[0].model.tilt);
+  drones[0].master_pose.yaw = o.orientation.yaw;
+  drones[0].master_pose.tilt = o.orientation.tilt;
+  drones[0].position = apex.centre();
+  for (int i = 1; i < n; ++i) {
+    drones[i].model = model();
+    drones[i].position = Vec3(1 + 2.5 * i, 1, 1.5);
+  }
+  const CoordinationProblem p(lib, drones, actors(), 2, nullptr, {}, {});
+  const auto r = min_conflict(p, p.current_assignment());
+  // Independent check on the chosen poses: frustum tests and pairwise distances.
+  const auto master = geometry::make_frustum(drones[0].model.camera, drones[0].master_pose);
+  for (int i = 1; i < n; ++i) {
+    const Candidate& ci = p.candidate(i, r.assignment[i]);
+    EXPECT_FALSE(master.contains(ci.destination)) << "slave " << i << " in the master's shot";
+    EXPECT_GE((ci.destination - drones[0].master_pose.position).norm(), 1.5);
+    for (int j = i + 1; j < n; ++j)
+      EXPECT_GE((ci.destination - p.candidate(j, r.assignment[j]).destination).norm(), 1.5) << i << "," << j;
+  }
+  for (const auto& c : p.conflicts(r.assignment)) EXPECT_FALSE(c.hard) << "hard conflict " << int(c.kind) << " " << c.a << "-" << c.b;
+  EXPECT_EQ(r.assignment[0], 0) << "the master keeps its shot";
+  // Local repair on a conflict-free assignment changes nothing.
+  const auto rep = local_repair(p, r.assignment);
+  EXPECT_EQ(rep.result.reassigned, 0);
+}
+INSTANTIATE_TEST_SUITE_P(Drones, CoordinationSweep, ::testing::Values(2, 3, 4));
+
+TEST(Coordination, SlaveInTheMastersShotIsRepairedAlone) {
+  const auto lib = library();
+  const FramingInstance apex(lib.framings[lib.find("apex two-shot")], actors(), 1.0);
+  std::vector<CoordDrone> drones(3);
+  drones[0].master = true;
+  drones[0].model = model();
+  drones[0].master_pose.position = apex.centre();
+  const Vec3 look = Vec3(7, 6, 1.6) - apex.centre();
+  drones[0].master_pose.yaw = std::atan2(-look.x(), look.y());
+  drones[1].model = drones[2].model = model();
+  const CoordinationProblem probe(lib, drones, actors(), 2, nullptr, {}, {});
+  // Put slave 1 on a framing the master sees, slave 2 on a harmless one far from it.
+  int seen = -1, harmless = -1;
+  for (int c = 0; c < probe.candidate_count(1); ++c) {
+    const auto& cand = probe.candidate(1, c);
+    if (!cand.valid) continue;
+    const bool in = geometry::make_frustum(drones[0].model.camera, drones[0].master_pose).contains(cand.destination);
+    if (in && seen < 0) seen = c;
+    if (!in && harmless < 0 && (cand.destination - apex.centre()).norm() > 3) harmless = c;
+  }
+  ASSERT_GE(seen, 0);
+  ASSERT_GE(harmless, 0);
+  drones[1].framing = probe.candidate(1, seen).framing;
+  drones[2].framing = probe.candidate(2, harmless).framing;
+  const CoordinationProblem p(lib, drones, actors(), 2, nullptr, {}, {});
+  const auto before = p.current_assignment();
+  bool slave2_clear = true;
+  for (const auto& c : p.conflicts(before)) slave2_clear &= !(c.a == 2 || c.b == 2) || !c.hard;
+  const auto rep = local_repair(p, before);
+  for (const auto& c : p.conflicts(rep.result.assignment)) EXPECT_FALSE(c.hard);
+  EXPECT_NE(rep.result.assignment[1], before[1]) << "the slave in the shot moves";
+  if (slave2_clear && rep.repaired.size() == 1) EXPECT_EQ(rep.result.assignment[2], before[2]) << "the other stays";
+  EXPECT_EQ(rep.repaired.front(), 1);
+}
+
+TEST(Coordination, SceneCollisionsAreHardAndAvoided) {
+  // Floor plus a block filling the half space y < 5.5 up to 3 m: candidates there collide.
+  dctest::Soup soup;
+  soup.box(-10, -10, -0.2, 25, 25, 0);
+  soup.box(-10, -10, 0, 25, 5.5, 3.0);
+  scene::SceneSettings st;
+  st.ceiling_z = 4.0;
+  const scene::Scene sc(scene::mesh_from_arrays(soup.xyz.data(), soup.vertex_count(), soup.indices.data(),
+                                                 soup.triangle_count(), st.import),
+                        st);
+  const auto lib = library();
+  std::vector<CoordDrone> drones(2);
+  drones[0].master = true;
+  drones[0].model = drones[1].model = model();
+  drones[0].master_pose.position = Vec3(7, 9, 1.6);
+  drones[0].master_pose.yaw = geometry::kPi;  // looking along -Y at the actors
+  const CoordinationProblem p(lib, drones, actors(), 2, &sc, {}, {});
+  int colliding = 0;
+  for (int c = 0; c < p.candidate_count(1); ++c)
+    if (p.candidate(1, c).valid && p.candidate(1, c).collides) {
+      ++colliding;
+      EXPECT_EQ(p.unary_conflict(1, c), 1000.0);
+    }
+  EXPECT_GT(colliding, 0) << "the block must swallow some candidates";
+  const auto r = min_conflict(p, p.current_assignment());
+  EXPECT_FALSE(p.candidate(1, r.assignment[1]).collides);
+  EXPECT_FALSE(sc.sphere_collides(p.candidate(1, r.assignment[1]).destination, 0.35));
+}
