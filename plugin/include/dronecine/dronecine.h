@@ -350,6 +350,67 @@ DC_API dc_status dc_framing_evaluate(dc_context* ctx, const dc_camera* camera, c
 /* Through-the-lens manipulators (manipulate)                                           */
 /* ------------------------------------------------------------------------------------ */
 
+/* Paper section 5 (docs/manipulators.md). A manipulation is a pure function of the pose the
+ * interaction started from (start), the wanted feature value and the loaded scene; previous
+ * (the last output, = start at the first step) only steers push/pull collision avoidance.
+ * Manipulating back to the start's features gives back the start pose. */
+typedef enum dc_manipulation_kind {
+  DC_MANIP_VIEW_ANGLE = 0,  /* value = (d_phi, d_theta) added to the start's DTS angles */
+  DC_MANIP_POSITION = 1,    /* value = new screen position of the selected target (other kept) */
+  DC_MANIP_DOLLY = 2,       /* value.x = new size / start size of the selected target, > 0 */
+  DC_MANIP_FORWARD = 3,     /* value.x metres along the horizontal heading */
+  DC_MANIP_LEFT = 4,        /* value.x metres to the camera's left, horizontal */
+  DC_MANIP_UP = 5,          /* value.x metres along world Z */
+  DC_MANIP_PAN = 6,         /* value.x radians of yaw (positive turns left) */
+  DC_MANIP_TILT = 7,        /* value.x radians added to the view tilt (clamped to the interval) */
+  DC_MANIP_GIMBAL_TILT = 8, /* value.x absolute gimbal tilt, radians; the selected target keeps
+                               its screen position and distance (the drone moves on an arc) */
+  DC_MANIPULATION_KIND_FORCE32 = 0x7fffffff
+} dc_manipulation_kind;
+
+/* A hovering drone's pose: roll and pitch are 0 by construction. */
+typedef struct dc_manipulation_pose {
+  dc_vec3 position; /* metres, world frame */
+  double yaw;       /* radians, 0 looks +Y, positive turns left */
+  double tilt;      /* radians, gimbal tilt, positive looks up */
+} dc_manipulation_pose;
+
+typedef struct dc_manipulation {
+  int32_t size;           /* sizeof(dc_manipulation) */
+  int32_t kind;           /* dc_manipulation_kind; default DC_MANIP_DOLLY (value 1: no change) */
+  int32_t target_count;   /* 0, 1 or 2 (A, B); view angle, position and dolly need >= 1; default 0 */
+  int32_t selected;       /* index in targets of the manipulated target; default 0 */
+  dc_vec3 targets[2];     /* metres, world frame; the first target_count are used */
+  double safety_distance; /* d_s, metres, > 0: never closer to a target; default 1 */
+  double drone_radius;    /* metres, >= 0: the drone's sphere against geometry; default 0.3 */
+  double fov_h;           /* horizontal field of view, radians, in (0, pi); default pi/2 */
+  double aspect;          /* width / height, > 0; default 16/9 */
+  double tilt_min;        /* gimbal tilt interval, radians, -pi/2 <= min <= max <= pi/2; */
+  double tilt_max;        /* default [-pi/2, pi/2]; a fixed camera is [0, 0] */
+  dc_manipulation_pose start;    /* pose when the interaction began */
+  dc_manipulation_pose previous; /* pose before this step (= start at the first step) */
+  dc_vec2 value;          /* see dc_manipulation_kind; default (1, 0) */
+} dc_manipulation;
+
+DC_API dc_manipulation dc_default_manipulation(void);
+
+typedef struct dc_manipulation_result {
+  int32_t size;          /* sizeof(dc_manipulation_result), set by the caller */
+  int32_t moved;         /* 1 if pose differs from previous */
+  int32_t pushed;        /* 1 if push/pull slid the wanted viewpoint to a free point */
+  int32_t blocked;       /* 1 if no free viewpoint was found: pose = previous */
+  int32_t exact;         /* 1 if the features are met exactly (no alpha or tilt clamp) */
+  int32_t control_space; /* position manipulator: dc_camera_region of the search curve; else -1 */
+  dc_manipulation_pose pose; /* the new pose: free, inside the bounds, >= d_s from the targets */
+} dc_manipulation_result;
+
+/* Applies one manipulation against the loaded scene (static mesh, obstacles, floor, ceiling).
+ * A blocked manipulation is not an error: it returns DC_OK with out->blocked = 1 and
+ * out->pose = m->previous. On error out->pose is m->previous as given (when m is not NULL). */
+DC_API dc_status dc_manipulate(dc_context* ctx, const dc_manipulation* m, dc_manipulation_result* out);
+/* Short English name of a dc_manipulation_kind ("dolly", ...), "unknown" otherwise; static storage. */
+DC_API const char* dc_manipulation_kind_name(int32_t kind);
+
 /* ------------------------------------------------------------------------------------ */
 /* Roadmap and planners (roadmap, plan)                                                 */
 /* ------------------------------------------------------------------------------------ */
@@ -790,6 +851,9 @@ typedef struct dc_drone_output {
   double orientation_residual; /* mean screen error of the framed targets (normalised units) */
   double planning_ms;      /* spent in this step */
   double smoothing_ms;
+  int32_t framing;         /* slaves: index of the library framing assigned, -1 none */
+  int32_t hard_conflicts;  /* conflicts of the current assignment involving this drone */
+  int32_t soft_conflicts;
 } dc_drone_output;
 
 /* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,
@@ -807,6 +871,40 @@ DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone);
 /* ------------------------------------------------------------------------------------ */
 /* Multi-drone coordination (coordinate)                                                */
 /* ------------------------------------------------------------------------------------ */
+
+/* With a framing library loaded and at least one slave, every dc_step assigns the slaves a
+ * framing around the master's targets (min-conflict first, local repair after), flies them
+ * there and plans them around the master's frustum. dc_drone_make_master switches. */
+
+/* Loads and validates a framing library (JSON, see samples/framings.json); replaces the
+ * previous one only if the file is valid. */
+DC_API dc_status dc_framing_library_load(dc_context* ctx, const char* path);
+DC_API dc_status dc_framing_library_count(dc_context* ctx, int32_t* out_count);
+
+typedef struct dc_framing_info {
+  int32_t size;          /* sizeof(dc_framing_info), set by the caller */
+  char name[64];         /* UTF-8, NUL-terminated (truncated) */
+  int32_t target_count;  /* 1 or 2 */
+  int32_t subject;       /* one-target framings: 0 = A, 1 = B */
+  double alpha_min, alpha_max; /* rad (two targets) or m (one target: distance) */
+  double phi_min, phi_max;
+  double theta_min, theta_max;
+} dc_framing_info;
+
+DC_API dc_status dc_framing_library_get(dc_context* ctx, int32_t index, dc_framing_info* out);
+
+typedef struct dc_coordination_stats {
+  int32_t size;             /* sizeof(dc_coordination_stats), set by the caller */
+  int32_t active;           /* 1 if the last step coordinated slaves */
+  int32_t assignments;      /* full min-conflict runs so far */
+  int32_t repairs;          /* local repairs that reassigned someone */
+  int32_t last_reassigned;  /* drones reassigned in the last step */
+  int32_t hard_conflicts;   /* in the current assignment */
+  int32_t soft_conflicts;
+  double last_ms;           /* coordination time in the last step */
+} dc_coordination_stats;
+
+DC_API dc_status dc_coordination_get_stats(dc_context* ctx, dc_coordination_stats* out);
 
 #ifdef __cplusplus
 }

@@ -2,6 +2,8 @@
 #include "api/convert.hpp"
 #include "api/firewall.hpp"
 
+#include <cstdio>
+
 using namespace dronecine;
 using namespace dronecine::api;
 
@@ -68,6 +70,9 @@ void fill_outputs(dc_context* ctx) {
     o.orientation_residual = out.orientation_residual;
     o.planning_ms = out.planning_ms;
     o.smoothing_ms = out.smoothing_ms;
+    o.framing = out.framing;
+    o.hard_conflicts = out.hard_conflicts;
+    o.soft_conflicts = out.soft_conflicts;
     ctx->step_results.push_back(o);
   });
 }
@@ -247,6 +252,55 @@ DC_API dc_status dc_drone_sample_trajectory(dc_context* ctx, dc_drone_id drone, 
 
 DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone) {
   return guarded(ctx, "dc_drone_make_master", [&] { ctx->director.make_master(to_id(drone)); });
+}
+
+DC_API dc_status dc_framing_library_load(dc_context* ctx, const char* path) {
+  return guarded(ctx, "dc_framing_library_load", [&] {
+    require(path, "path");
+    ctx->director.set_framing_library(framing::load_framing_library(path));
+  });
+}
+
+DC_API dc_status dc_framing_library_count(dc_context* ctx, int32_t* out_count) {
+  return guarded(ctx, "dc_framing_library_count", [&] {
+    require(out_count, "out_count");
+    const auto* lib = ctx->director.framing_library();
+    *out_count = lib ? static_cast<int32_t>(lib->framings.size()) : 0;
+  });
+}
+
+DC_API dc_status dc_framing_library_get(dc_context* ctx, int32_t index, dc_framing_info* out) {
+  return guarded(ctx, "dc_framing_library_get", [&] {
+    require_settings(out, "out");
+    const auto* lib = ctx->director.framing_library();
+    if (!lib) fail(Status::NotReady, "no framing library is loaded (dc_framing_library_load)");
+    if (index < 0 || index >= static_cast<int32_t>(lib->framings.size()))
+      fail(Status::InvalidArgument, "index must be in [0, ", lib->framings.size(), "), got ", index);
+    const auto& f = lib->framings[index];
+    std::snprintf(out->name, sizeof out->name, "%s", f.name.c_str());
+    out->target_count = f.target_count;
+    out->subject = f.subject;
+    out->alpha_min = f.alpha.lo;
+    out->alpha_max = f.alpha.hi;
+    out->phi_min = f.phi.lo;
+    out->phi_max = f.phi.hi;
+    out->theta_min = f.theta.lo;
+    out->theta_max = f.theta.hi;
+  });
+}
+
+DC_API dc_status dc_coordination_get_stats(dc_context* ctx, dc_coordination_stats* out) {
+  return guarded(ctx, "dc_coordination_get_stats", [&] {
+    require_settings(out, "out");
+    const auto& s = ctx->director.coordination_stats();
+    out->active = s.active ? 1 : 0;
+    out->assignments = s.assignments;
+    out->repairs = s.repairs;
+    out->last_reassigned = s.last_reassigned;
+    out->hard_conflicts = s.hard_conflicts;
+    out->soft_conflicts = s.soft_conflicts;
+    out->last_ms = s.last_ms;
+  });
 }
 
 }  // extern "C"

@@ -97,6 +97,7 @@ void Director::check_view(const ViewRequest& v) const {
 }
 
 Vec3 Director::viewpoint(const Drone& d) const {
+  if (d.assigned_viewpoint) return *d.assigned_viewpoint;
   const ViewRequest& v = d.view;
   const double d_s = d.spec.model.safety_distance;
   if (v.target_count == 1) {
@@ -122,6 +123,7 @@ void Director::request_framing(Id id, const ViewRequest& view) {
   d.frames_targets = true;
   d.needs_plan = true;
   d.out.replans = 0;
+  d.assigned_viewpoint.reset();
 }
 
 void Director::request_sketch(Id id, std::vector<Vec3> points, const ViewRequest* framed) {
@@ -168,6 +170,36 @@ void Director::make_master(Id id) {
   Drone& next = drones_.get(id);
   drones_.for_each([](Id, Drone& d) { d.spec.role = Role::Slave; });
   next.spec.role = Role::Master;
+  next.out.framing = -1;
+  if (!next.assigned_viewpoint) return;
+  // A coordinated slave becomes master with the shot it was ready with: its DTS view angle
+  // from where it is now, so it keeps that view as the targets move.
+  next.assigned_viewpoint.reset();
+  const ViewRequest& v = next.view;
+  const Vec3 p = next.state.position;
+  const double d_s = next.spec.model.safety_distance;
+  try {
+    if (v.target_count == 1) {
+      const Target& t = targets_.get(v.targets[0]);
+      const auto c = toric::world_to_dts(toric::OneTarget{t.position, t.yaw, d_s}, p);
+      next.view.distance = c.alpha;
+      next.view.phi = c.phi;
+      next.view.theta = c.theta;
+    } else {
+      const auto c = toric::world_to_dts(
+          toric::TwoTargets{targets_.get(v.targets[0]).position, targets_.get(v.targets[1]).position, d_s}, p);
+      next.view.phi = c.phi;
+      next.view.theta = c.theta;
+    }
+  } catch (const Error&) {
+    // Too close to a target to express in the DTS: keep the coordinator's view angle.
+  }
+  next.needs_plan = true;
+}
+
+void Director::set_framing_library(framing::FramingLibrary lib) {
+  library_ = std::move(lib);
+  coord_stats_ = {};
 }
 
 void Director::step(const World& world, double dt, const std::vector<Tracked>& tracked) {
@@ -179,8 +211,28 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
     Drone& d = drones_.get(t.id);
     d.state = t.state;
   }
-  if (world.map && world.tags && world.scene) world.tags->update(*world.map, world.scene->obstacles());
-  drones_.for_each([&](Id, Drone& d) { update_drone(world, d, dt); });
+  if (world.map && world.tags && world.scene) {
+    world.tags->set_regions({});
+    world.tags->update(*world.map, world.scene->obstacles());
+  }
+  // The master first: the slaves plan around where it films from.
+  drones_.for_each([&](Id, Drone& d) {
+    if (d.spec.role == Role::Master) update_drone(world, d, dt);
+  });
+  coordinate_slaves(world);
+  const auto frustum = master_frustum_region();
+  if (frustum && world.map && world.tags && world.scene) {
+    // Slaves never plan through the master's shot (section 7.3, figure 10).
+    world.tags->set_regions({*frustum});
+    world.tags->update(*world.map, world.scene->obstacles());
+  }
+  drones_.for_each([&](Id, Drone& d) {
+    if (d.spec.role != Role::Master) update_drone(world, d, dt);
+  });
+  if (frustum && world.map && world.tags && world.scene) {
+    world.tags->set_regions({});
+    world.tags->update(*world.map, world.scene->obstacles());
+  }
 }
 
 void Director::update_drone(const World& w, Drone& d, double dt) {

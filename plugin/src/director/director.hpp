@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "director/drone.hpp"
+#include "coordinate/coordinator.hpp"
+#include "framing/framing_library.hpp"
 #include "plan/planner.hpp"
 #include "roadmap/dynamic_tags.hpp"
 #include "roadmap/roadmap.hpp"
@@ -75,6 +77,21 @@ class Director {
   void for_each_drone(F&& f) { drones_.for_each(f); }
 
   DirectorSettings& settings() { return settings_; }
+
+  // Multi-drone coordination (section 7): with a framing library, slaves are assigned
+  // framings around the master's targets by min-conflict, then kept by local repair.
+  void set_framing_library(framing::FramingLibrary lib);
+  const framing::FramingLibrary* framing_library() const { return library_ ? &*library_ : nullptr; }
+  coordinate::CoordinationSettings& coordination_settings() { return coord_settings_; }
+  struct CoordinationStats {
+    bool active = false;
+    int assignments = 0;        // full min-conflict runs
+    int repairs = 0;            // local repairs that changed something
+    int last_reassigned = 0;
+    double last_ms = 0;         // coordination time in the last step
+    int hard_conflicts = 0, soft_conflicts = 0;  // in the current assignment
+  };
+  const CoordinationStats& coordination_stats() const { return coord_stats_; }
   // Where a view request puts the drone for the targets' current poses.
   Vec3 viewpoint(const Drone& d) const;
 
@@ -84,11 +101,16 @@ class Director {
   void plan(const World& w, Drone& d);
   void follow(const World& w, Drone& d, double dt);
   void orient(Drone& d, const Vec3& eye);
+  void coordinate_slaves(const World& w);
+  std::optional<roadmap::ConvexRegion> master_frustum_region() const;
 
   common::SlotMap<Drone> drones_{"drone"};
   common::SlotMap<Target> targets_{"target"};
   plan::Planner planner_;
   DirectorSettings settings_;
+  std::optional<framing::FramingLibrary> library_;
+  coordinate::CoordinationSettings coord_settings_;
+  CoordinationStats coord_stats_;
 };
 
 }  // namespace dronecine::director

@@ -69,6 +69,8 @@ struct DroneOutput {
   double progress = 0;            // fraction of the path's arc length done
   double orientation_residual = 0;  // mean screen error of the framed targets, normalised units
   double planning_ms = 0, smoothing_ms = 0;  // spent this step
+  int framing = -1;                    // slaves: library framing assigned by the coordinator
+  int hard_conflicts = 0, soft_conflicts = 0;  // of the assignment, involving this drone
 };
 
 struct Drone {
@@ -89,6 +91,9 @@ struct Drone {
   DroneOutput out;
   std::shared_ptr<const control::TrackingController> controller;
   Vec3 hold = Vec3::Zero();  // idle: where it hovers
+  // Slaves: the coordinator's destination for the assigned framing (replaces the DTS
+  // viewpoint of the view request).
+  std::optional<Vec3> assigned_viewpoint;
 };
 
 }  // namespace dronecine::director

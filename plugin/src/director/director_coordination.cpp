@@ -1,0 +1,110 @@
+// The coordinator inside the director (paper section 7): slaves around the master's targets.
+#include <chrono>
+
+#include "director/director.hpp"
+
+namespace dronecine::director {
+
+std::optional<roadmap::ConvexRegion> Director::master_frustum_region() const {
+  const Id m = master();
+  if (m.index == 0 || !library_ || drones_.count() < 2) return std::nullopt;
+  const Drone& d = drones_.get(m);
+  geometry::DroneConfig q;
+  q.position = d.state.position;
+  q.yaw = d.state.yaw;
+  q.tilt = d.state.tilt;
+  geometry::CameraModel cam = d.spec.model.camera;
+  // The shot matters as far as the scene goes; beyond, tagging would only block the map.
+  cam.far_clip = std::min(cam.far_clip, 40.0);
+  const auto f = geometry::make_frustum(cam, q);
+  roadmap::ConvexRegion r;
+  // Frustum planes are inward (n.p + d >= 0); roadmap regions are n.p <= offset.
+  for (const auto& p : f.planes) r.planes.push_back({-p.n, p.d});
+  return r;
+}
+
+void Director::coordinate_slaves(const World& w) {
+  coord_stats_.active = false;
+  const Id m = master();
+  if (!library_ || m.index == 0) return;
+  const Drone& master = drones_.get(m);
+  if (!master.frames_targets || master.mode == Mode::Idle) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Id> ids;
+  std::vector<coordinate::CoordDrone> cds;
+  drones_.for_each([&](Id id, const Drone& d) {
+    coordinate::CoordDrone c;
+    c.position = d.state.position;
+    c.model = d.spec.model;
+    c.radius = d.spec.radius;
+    c.master = d.spec.role == Role::Master;
+    c.master_pose.position = d.state.position;
+    c.master_pose.yaw = d.state.yaw;
+    c.master_pose.tilt = d.state.tilt;
+    c.framing = d.out.framing;
+    ids.push_back(id);
+    cds.push_back(c);
+  });
+  if (cds.size() < 2) return;
+  coord_stats_.active = true;
+  std::array<coordinate::TargetPose, 2> targets;
+  const int count = master.view.target_count;
+  for (int i = 0; i < count; ++i) {
+    const Target& t = targets_.get(master.view.targets[i]);
+    targets[i] = {t.position, t.yaw};
+  }
+  if (count == 1) targets[1] = targets[0];
+  const coordinate::CoordinationProblem problem(*library_, cds, targets, count, w.scene, {}, coord_settings_);
+  std::vector<int> assignment = problem.current_assignment();
+  bool unassigned = false;
+  for (size_t i = 0; i < cds.size(); ++i) unassigned |= !cds[i].master && assignment[i] < 0;
+  if (unassigned) {
+    const auto r = coordinate::min_conflict(problem, assignment, coord_settings_.search);
+    assignment = r.assignment;
+    coord_stats_.last_reassigned = r.reassigned;
+    ++coord_stats_.assignments;
+  } else {
+    const auto r = coordinate::local_repair(problem, assignment, coord_settings_.search);
+    assignment = r.result.assignment;
+    coord_stats_.last_reassigned = r.result.reassigned;
+    if (r.result.reassigned > 0) ++coord_stats_.repairs;
+  }
+  // Conflict bookkeeping per drone.
+  std::vector<int> hard(cds.size(), 0), soft(cds.size(), 0);
+  coord_stats_.hard_conflicts = coord_stats_.soft_conflicts = 0;
+  for (const auto& c : problem.conflicts(assignment)) {
+    (c.hard ? coord_stats_.hard_conflicts : coord_stats_.soft_conflicts)++;
+    for (int who : {c.a, c.b})
+      if (who >= 0) (c.hard ? hard : soft)[who]++;
+  }
+  for (size_t i = 0; i < cds.size(); ++i) {
+    Drone& d = drones_.get(ids[i]);
+    d.out.hard_conflicts = hard[i];
+    d.out.soft_conflicts = soft[i];
+    if (cds[i].master) continue;
+    const coordinate::Candidate& cand = problem.candidate(static_cast<int>(i), assignment[i]);
+    const bool changed = d.out.framing != cand.framing;
+    d.out.framing = cand.framing;
+    const framing::Framing& f = library_->framings[cand.framing];
+    d.view.target_count = f.target_count;
+    d.view.targets[0] = master.view.targets[f.target_count == 1 ? f.subject : 0];
+    d.view.targets[1] = master.view.targets[count == 2 ? 1 : 0];
+    if (f.target_count == 2) {
+      const double x = std::min(0.9, std::tan(0.5 * f.alpha.centre()) / geometry::tan_half_fov_h(d.spec.model.camera));
+      d.view.screen[0] = Vec2(-x, 0);
+      d.view.screen[1] = Vec2(x, 0);
+    } else {
+      d.view.screen[0] = Vec2(0, 0.15);
+    }
+    d.assigned_viewpoint = cand.destination;
+    d.frames_targets = true;
+    if (changed || d.mode != Mode::Framing) {
+      d.mode = Mode::Framing;
+      d.needs_plan = true;
+    }
+  }
+  coord_stats_.last_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace dronecine::director
