@@ -1,0 +1,332 @@
+// dronecine-host fly SCENARIO.json (--drones IP[,IP...] | --emulate [--count N])
+//                  [--tracker udp://[HOST:]PORT | replay:FILE.csv|FILE.bvh] [-o OUTDIR]
+// Flies real AR.Drone 2.0s (or loopback emulators) through connect -> trim -> take off ->
+// fly -> land under the safety supervisor, and records telemetry.csv + fly_report.json.
+// The director's commands come from director_step_hook() below.
+#include <poll.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "dronecine_hw/ardrone_emulator.hpp"
+#include "dronecine_hw/clock.hpp"
+#include "dronecine_hw/emulator_tracker.hpp"
+#include "dronecine_hw/flight_sequencer.hpp"
+#include "scenario.hpp"
+
+namespace host {
+namespace {
+
+namespace hw = dronecine::hw;
+
+struct FlyOptions {
+  std::string scenario, drones, tracker, out = "out/fly", replay_offset = "0,0,0";
+  bool emulate = false;
+  int count = 0;
+  double duration = 5.0, rate = 50.0;
+};
+
+// Everything a flight holds; emulators exist only with --emulate.
+struct Fleet {
+  std::vector<std::unique_ptr<hw::ArDroneEmulator>> emulators;
+  std::vector<std::unique_ptr<hw::ArDroneLink>> links;
+  std::unique_ptr<hw::TrackerSource> drone_tracker;   // emulator truth or motion capture
+  std::unique_ptr<hw::TrackerSource> target_tracker;  // --tracker, if it is not the drone tracker
+  hw::TrackerSource* targets = nullptr;
+  std::vector<std::string> names;  // "192.168.1.1" or "emulator 127.0.0.1:port"
+};
+
+// ---- the director hook -------------------------------------------------------------------
+// THE LEAD PLUGS THE DIRECTOR LOOP IN HERE: called every tick of the Flying phase with the
+// seconds since Flying began, each drone's latency-compensated tracked pose and link
+// telemetry, and the target tracker (may be null). Return one motion per drone (roll, pitch,
+// gaz, yaw as fractions in [-1, 1], AR.Drone SDK signs; nullopt = hover). Whatever it
+// returns passes the safety supervisor (geofence, tracking staleness, link loss, panic)
+// before it reaches a drone. Until dc_step drives it, every drone holds a hover.
+std::vector<std::optional<hw::Motion>> director_step_hook(const Scenario& scenario, double t,
+                                                          const std::vector<hw::DroneView>& drones,
+                                                          const hw::TrackerSource* targets) {
+  (void)scenario;
+  (void)t;
+  (void)targets;
+  return std::vector<std::optional<hw::Motion>>(drones.size());
+}
+// ------------------------------------------------------------------------------------------
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string part;
+  while (std::getline(ss, part, sep))
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+hw::SafetyConfig fence_from_scene(const Context& ctx) {
+  dc_scene_info info{};
+  info.size = sizeof info;
+  ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
+  hw::SafetyConfig c;
+  c.geofence.min = {info.bounds_min.x, info.bounds_min.y, info.floor_z};
+  c.geofence.max = {info.bounds_max.x, info.bounds_max.y, info.ceiling_z};
+  return c;
+}
+
+uint16_t parse_port(const std::string& text, const std::string& option) {
+  try {
+    std::size_t used = 0;
+    const int p = std::stoi(text, &used);
+    if (used == text.size() && p > 0 && p < 65536) return static_cast<uint16_t>(p);
+  } catch (const std::exception&) {
+  }
+  throw HostError(option + ": '" + text + "' is not a UDP port (1-65535)");
+}
+
+std::unique_ptr<hw::TrackerSource> make_tracker(const std::string& spec, const std::string& replay_offset, double now) {
+  if (spec.rfind("udp://", 0) == 0) {
+    hw::UdpTrackerConfig c;
+    const std::string rest = spec.substr(6);
+    const auto colon = rest.rfind(':');
+    c.bind = colon == std::string::npos ? hw::Endpoint{"127.0.0.1", parse_port(rest, "--tracker")}
+                                        : hw::Endpoint{rest.substr(0, colon), parse_port(rest.substr(colon + 1), "--tracker")};
+    try {
+      return std::make_unique<hw::UdpTrackerSource>(c);
+    } catch (const std::exception& e) {
+      throw HostError(std::string("--tracker ") + spec + ": " + e.what());
+    }
+  }
+  if (spec.rfind("replay:", 0) == 0) {
+    const std::string file = spec.substr(7);
+    hw::ReplayConfig rc;
+    rc.start_time = now;
+    const dc_vec3 o = parse_vec3(replay_offset, "--replay-offset");
+    rc.offset = {o.x, o.y, o.z};
+    try {
+      const bool bvh = file.size() > 4 && file.substr(file.size() - 4) == ".bvh";
+      auto tracks = bvh ? std::map<hw::BodyKey, hw::Track>{{{hw::BodyKind::Target, 0}, hw::load_bvh_track(file, "Hips")}}
+                        : hw::load_csv_tracks(file);
+      return std::make_unique<hw::ReplayTrackerSource>(std::move(tracks), rc);
+    } catch (const std::exception& e) {
+      throw HostError(std::string("--tracker ") + spec + ": " + e.what());
+    }
+  }
+  throw HostError("--tracker must be udp://PORT, udp://HOST:PORT or replay:FILE (.csv or .bvh), got '" + spec + "'");
+}
+
+// Emulated drones start on the floor, spread along x from the fence's corner.
+void add_emulators(Fleet& f, int count, const hw::SafetyConfig& fence) {
+  const Eigen::Vector3d base = fence.geofence.min + Eigen::Vector3d(1.0, 1.0, 0);
+  for (int i = 0; i < count; ++i) {
+    hw::EmulatorConfig ec;
+    ec.start_position = base + Eigen::Vector3d(1.5 * i, 0, 0);
+    f.emulators.push_back(std::make_unique<hw::ArDroneEmulator>(ec));
+    hw::LinkConfig lc;
+    lc.drone_ip = lc.local_ip = "127.0.0.1";
+    lc.at_port = f.emulators.back()->at_port();
+    lc.navdata_port = f.emulators.back()->navdata_port();
+    f.links.push_back(std::make_unique<hw::ArDroneLink>(lc));
+    f.names.push_back("emulator 127.0.0.1:" + std::to_string(lc.at_port));
+  }
+}
+
+void add_real_drones(Fleet& f, const std::string& ips) {
+  for (const auto& ip : split(ips, ',')) {
+    hw::LinkConfig lc;
+    lc.drone_ip = ip;
+    try {
+      f.links.push_back(std::make_unique<hw::ArDroneLink>(lc));
+    } catch (const std::exception& e) {
+      throw HostError("--drones: " + ip + ": " + e.what());
+    }
+    f.names.push_back(ip);
+  }
+  if (f.links.empty()) throw HostError("--drones needs at least one IP address, got '" + ips + "'");
+}
+
+Fleet make_fleet(const FlyOptions& o, const Scenario& sc, const hw::SafetyConfig& fence, double now) {
+  Fleet f;
+  if (o.emulate) {
+    const int n = o.count > 0 ? o.count : std::max<int>(1, static_cast<int>(sc.doc.value("drones", nlohmann::json::array()).size()));
+    add_emulators(f, n, fence);
+    std::vector<const hw::ArDroneEmulator*> raw;
+    for (auto& e : f.emulators) raw.push_back(e.get());
+    f.drone_tracker = std::make_unique<hw::EmulatorTrackerSource>(raw);
+    if (!o.tracker.empty()) f.target_tracker = make_tracker(o.tracker, o.replay_offset, now);
+    f.targets = f.target_tracker.get();
+  } else {
+    add_real_drones(f, o.drones);
+    f.drone_tracker = make_tracker(o.tracker, o.replay_offset, now);
+    f.targets = f.drone_tracker.get();
+  }
+  return f;
+}
+
+// The operator's panic: Ctrl-C, or 'p' + Enter on a terminal.
+bool operator_panic() {
+  if (g_interrupted) return true;
+  if (!::isatty(STDIN_FILENO)) return false;
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  if (::poll(&p, 1, 0) <= 0) return false;
+  char buf[64];
+  const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+  for (ssize_t i = 0; i < n; ++i)
+    if (buf[i] == 'p' || buf[i] == 'P') return true;
+  return false;
+}
+
+class Telemetry {
+ public:
+  explicit Telemetry(const std::string& file) : out_(file) {
+    if (!out_) throw HostError("cannot write telemetry '" + file + "'");
+    out_ << "t,kind,id,phase,link_state,control,battery,altitude_m,x,y,z,vx,vy,vz,pose_age,safety,reason,"
+            "cmd_roll,cmd_pitch,cmd_gaz,cmd_yaw\n";
+  }
+  void drones(double t, const hw::FlightSequencer& seq, const std::vector<hw::DroneView>& views) {
+    for (const auto& v : views) {
+      const auto& tel = v.link->telemetry();
+      const auto& d = seq.decisions()[v.index];
+      const auto& c = seq.commands()[v.index];
+      out_ << t << ",drone," << v.index << "," << to_string(seq.phase()) << "," << to_string(v.link->state()) << ","
+           << to_string(tel.control) << "," << tel.battery_percent << "," << tel.altitude_m << ",";
+      pose(t, v.pose);
+      out_ << "," << to_string(d.action) << "," << to_string(d.reason) << ",";
+      if (c) out_ << c->roll << "," << c->pitch << "," << c->gaz << "," << c->yaw << "\n";
+      else out_ << ",,,\n";
+    }
+  }
+  void targets(double t, const hw::TrackerSource* src) {
+    if (!src) return;
+    for (const auto& key : src->bodies()) {
+      if (key.kind == hw::BodyKind::Drone) continue;
+      out_ << t << "," << to_string(key.kind) << "," << key.id << ",,,,,,";
+      pose(t, src->body(key, t));
+      out_ << ",,,,,,\n";
+    }
+  }
+
+ private:
+  void pose(double t, const std::optional<hw::TrackedBody>& b) {
+    if (!b) {
+      out_ << ",,,,,,";
+      return;
+    }
+    out_ << b->position.x() << "," << b->position.y() << "," << b->position.z() << "," << b->velocity.x() << ","
+         << b->velocity.y() << "," << b->velocity.z() << "," << (t - b->measured_at);
+  }
+  std::ofstream out_;
+};
+
+nlohmann::json stats_json(const hw::LinkStats& s) {
+  return {{"navdata_ok", s.navdata_ok}, {"navdata_corrupt", s.navdata_corrupt},
+          {"navdata_out_of_order", s.navdata_out_of_order}, {"datagrams_sent", s.datagrams_sent},
+          {"commands_sent", s.commands_sent}, {"triggers_sent", s.triggers_sent},
+          {"watchdog_resets", s.watchdog_resets}, {"late_sends", s.late_sends}, {"link_losses", s.link_losses}};
+}
+
+nlohmann::json tracker_json(const hw::TrackerSource* t) {
+  if (!t) return nullptr;
+  const auto& s = t->stats();
+  return {{"accepted", s.accepted}, {"bad_size", s.bad_size}, {"bad_magic", s.bad_magic},
+          {"bad_version", s.bad_version}, {"bad_kind", s.bad_kind}, {"non_finite", s.non_finite},
+          {"bad_quaternion", s.bad_quaternion}, {"out_of_order", s.out_of_order}, {"late", s.late},
+          {"bodies", t->bodies().size()}};
+}
+
+nlohmann::json report_json(const FlyOptions& o, const Fleet& f, const hw::FlightSequencer& seq, double seconds) {
+  nlohmann::json drones = nlohmann::json::array();
+  for (std::size_t i = 0; i < f.links.size(); ++i) {
+    const auto& l = *f.links[i];
+    nlohmann::json d = {{"name", f.names[i]}, {"final_state", to_string(l.state())}, {"last_error", l.last_error()},
+                        {"link", stats_json(l.stats())}};
+    if (i < f.emulators.size()) {
+      const auto& e = f.emulators[i]->stats();
+      d["emulator"] = {{"commands", e.commands}, {"out_of_sequence", e.out_of_sequence}, {"malformed", e.malformed},
+                       {"navdata_sent", e.navdata_sent}, {"watchdog_trips", e.watchdog_trips}};
+    }
+    drones.push_back(d);
+  }
+  return {{"scenario", o.scenario}, {"mode", o.emulate ? "emulated" : "real"}, {"outcome", to_string(seq.phase())},
+          {"error", seq.error()}, {"seconds", seconds}, {"drones", drones},
+          {"safety_events", seq.safety_events()}, {"drone_tracker", tracker_json(f.drone_tracker.get())},
+          {"target_tracker", tracker_json(f.targets == f.drone_tracker.get() ? nullptr : f.targets)}};
+}
+
+int fly(const FlyOptions& o) {
+  if (o.emulate == !o.drones.empty()) throw HostError("give exactly one of --drones IP[,IP...] or --emulate");
+  if (!o.emulate && o.tracker.empty()) throw HostError("real drones need --tracker (udp://PORT or replay:FILE)");
+  if (!(o.duration > 0) || !(o.rate >= 20 && o.rate <= 500))
+    throw HostError("--duration must be > 0 and --rate in [20, 500] Hz (AT commands every 30 ms or less)");
+  const Scenario sc = load_scenario(o.scenario);
+  Context ctx;
+  load_scenario_scene(ctx, sc);
+  hw::SafetyConfig fence = fence_from_scene(ctx);
+  std::filesystem::create_directories(o.out);
+
+  hw::SteadyClock clock;
+  Fleet f = make_fleet(o, sc, fence, clock.now());
+  hw::SafetySupervisor safety(fence);
+  hw::SequencerConfig cfg;
+  cfg.fly_duration = o.duration;
+  std::vector<hw::ArDroneLink*> links;
+  for (auto& l : f.links) links.push_back(l.get());
+  hw::FlightSequencer seq(links, safety, *f.drone_tracker, cfg);
+  seq.set_director([&](double t, const std::vector<hw::DroneView>& d) { return director_step_hook(sc, t, d, f.targets); });
+  Telemetry tel((std::filesystem::path(o.out) / "telemetry.csv").string());
+
+  std::signal(SIGINT, on_sigint);
+  std::printf("fly: %zu drone(s), %s; 'p' + Enter or Ctrl-C lands all\n", f.links.size(), o.emulate ? "emulated" : "real");
+  const double period = 1.0 / o.rate;
+  const double budget = cfg.connect_timeout + cfg.trim_settle + cfg.takeoff_timeout + cfg.fly_duration + cfg.land_timeout + 5;
+  seq.start(clock.now());
+  auto next = std::chrono::steady_clock::now();
+  hw::FlightPhase shown = seq.phase();
+  while (!seq.finished() && clock.now() < budget) {
+    const double now = clock.now();
+    f.drone_tracker->poll(now);
+    if (f.target_tracker) f.target_tracker->poll(now);
+    if (operator_panic() && !safety.panicked()) seq.panic(g_interrupted ? "Ctrl-C" : "operator panic key");
+    seq.tick(now);
+    for (auto& e : f.emulators) e->tick(now);
+    tel.drones(now, seq, seq.views(now));
+    tel.targets(now, f.targets);
+    if (seq.phase() != shown) std::printf("  %7.2f s  %s\n", now, to_string(shown = seq.phase()));
+    next += std::chrono::microseconds(static_cast<long>(period * 1e6));
+    std::this_thread::sleep_until(next);
+  }
+  std::signal(SIGINT, SIG_DFL);
+  if (!seq.finished()) seq.panic("flight exceeded its time budget");
+  const std::string report = (std::filesystem::path(o.out) / "fly_report.json").string();
+  std::ofstream(report) << report_json(o, f, seq, clock.now()).dump(2) << "\n";
+  std::printf("  outcome    %s%s%s\n  report     %s\n", to_string(seq.phase()), seq.error().empty() ? "" : ": ",
+              seq.error().c_str(), report.c_str());
+  return seq.phase() == hw::FlightPhase::Done ? 0 : 1;
+}
+
+const Register reg{{"fly", "Fly real AR.Drone 2.0s (or loopback emulators) through take-off, the director, landing",
+                    [](CLI::App& app) {
+                      auto o = std::make_shared<FlyOptions>();
+                      app.add_option("scenario", o->scenario, "scenario JSON file (its scene bounds are the geofence)")->required();
+                      app.add_option("--drones", o->drones, "AR.Drone IPs, comma separated");
+                      app.add_flag("--emulate", o->emulate, "fly loopback emulators instead of drones");
+                      app.add_option("--count", o->count, "emulated drones (default: the scenario's drones, or 1)");
+                      app.add_option("--tracker", o->tracker, "udp://[HOST:]PORT or replay:FILE (.csv, .bvh)");
+                      app.add_option("--replay-offset", o->replay_offset, "X,Y,Z added to replayed positions (m)");
+                      app.add_option("--duration", o->duration, "seconds in the Flying phase");
+                      app.add_option("--rate", o->rate, "control loop rate (Hz)");
+                      app.add_option("-o,--output", o->out, "output folder (telemetry.csv, fly_report.json)");
+                      return [o] { return fly(*o); };
+                    }}};
+
+}  // namespace
+}  // namespace host
