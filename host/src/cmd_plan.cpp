@@ -1,0 +1,86 @@
+// dronecine-host plan SCENE: a framing-mode plan (--start, --goal, --target-a/b, --metric) or
+// a sketch-mode plan (--sketch "x,y,z;x,y,z;..."), printed as a polyline and drawn as SVG.
+#include <cstdio>
+#include <sstream>
+
+#include "roadmap_host.hpp"
+
+namespace host {
+namespace {
+
+std::vector<dc_vec3> parse_sketch(const std::string& text) {
+  std::vector<dc_vec3> pts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ';'))
+    if (!item.empty()) pts.push_back(parse_vec3(item, "--sketch"));
+  if (pts.size() < 2) throw HostError("--sketch needs at least two 'x,y,z' points separated by ';'");
+  return pts;
+}
+
+void print_result(const dc_plan_result& r) {
+  std::printf("status      %s\n", dc_plan_status_name(r.status));
+  std::printf("points      %d, length %.2f m, cost %.4f, expansions %d\n", r.point_count, r.length, r.cost, r.expansions);
+  for (int32_t i = 0; i < r.point_count; ++i)
+    std::printf("  %3d  %8.3f %8.3f %8.3f  node %6d  portal r %.2f%s\n", i, r.points[i].x, r.points[i].y, r.points[i].z,
+                r.nodes[i], r.portals[i].radius,
+                r.sketch_index ? ("  sketch " + std::to_string(r.sketch_index[i])).c_str() : "");
+}
+
+struct PlanOptions {
+  RoadmapOptions roadmap;
+  std::string start, goal, target_a = "6,5,1.6", target_b = "8,6,1.6", metric = "tau", sketch, svg = "plan.svg";
+  double weight = 0.5;
+};
+
+int run(const PlanOptions& o) {
+  Context ctx;
+  prepare_roadmap(ctx, o.roadmap);
+  dc_plan_result r{};
+  r.size = sizeof r;
+  std::vector<dc_vec3> sketch;
+  if (!o.sketch.empty()) {
+    sketch = parse_sketch(o.sketch);
+    auto req = dc_default_sketch_plan_request();
+    ctx.check(dc_plan_sketch(ctx.get(), sketch.data(), static_cast<int32_t>(sketch.size()), &req, &r), "dc_plan_sketch");
+  } else {
+    if (o.start.empty() || o.goal.empty()) throw HostError("framing mode needs --start and --goal (or give --sketch)");
+    if (o.metric != "tau" && o.metric != "euclidean") throw HostError("--metric must be 'tau' or 'euclidean'");
+    auto req = dc_default_framing_plan_request();
+    req.metric = o.metric == "tau" ? DC_METRIC_TAU : DC_METRIC_EUCLIDEAN;
+    req.start = parse_vec3(o.start, "--start");
+    req.goal = parse_vec3(o.goal, "--goal");
+    req.target_a = parse_vec3(o.target_a, "--target-a");
+    req.target_b = parse_vec3(o.target_b, "--target-b");
+    req.occlusion_weight = o.weight;
+    ctx.check(dc_plan_framing(ctx.get(), &req, &r), "dc_plan_framing");
+  }
+  print_result(r);
+  if (!o.svg.empty()) {
+    Svg svg = roadmap_top_view(ctx, false);
+    if (!sketch.empty()) svg.polyline(xy_of(sketch.data(), static_cast<int32_t>(sketch.size())), "stroke='red' stroke-width='2'");
+    svg.polyline(xy_of(r.points, r.point_count), "stroke='green' stroke-width='3'");
+    for (int32_t i = 0; i < r.point_count; ++i) svg.circle(r.points[i].x, r.points[i].y, 0.08, "fill='darkgreen'");
+    svg.save(o.svg);
+    std::printf("top view    %s\n", o.svg.c_str());
+  }
+  return r.status == DC_PLAN_EXACT || r.status == DC_PLAN_APPROXIMATE ? 0 : 2;
+}
+
+const Register reg{{"plan", "Plan a framing-mode (tau-space or Euclidean) or sketch-mode path on the roadmap",
+                    [](CLI::App& app) {
+                      auto o = std::make_shared<PlanOptions>();
+                      add_roadmap_options(app, o->roadmap);
+                      app.add_option("--start", o->start, "start drone position x,y,z (metres)");
+                      app.add_option("--goal", o->goal, "goal drone position x,y,z");
+                      app.add_option("--target-a", o->target_a, "first target x,y,z");
+                      app.add_option("--target-b", o->target_b, "second target x,y,z");
+                      app.add_option("--metric", o->metric, "tau (paper) or euclidean (Oskam)");
+                      app.add_option("--occlusion-weight", o->weight, "w_o in [0,1]");
+                      app.add_option("--sketch", o->sketch, "sketch polyline 'x,y,z;x,y,z;...' (sketch mode)");
+                      app.add_option("--svg", o->svg, "top-view SVG output ('' to skip)");
+                      return [o] { return run(*o); };
+                    }}};
+
+}  // namespace
+}  // namespace host

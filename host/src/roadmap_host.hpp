@@ -1,0 +1,34 @@
+#pragma once
+// Host helpers shared by the roadmap, plan and evaluate commands: scene loading for flight,
+// a roadmap build with a terminal progress bar, array fetches and the top-view drawing.
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "svg.hpp"
+
+namespace host {
+
+struct RoadmapOptions {
+  std::string scene;
+  std::string cache;  // empty: <scene>.dcrm beside the scene; "none": no cache
+  double floor_z = 0.0;
+  uint64_t seed = 1;
+  double drone_radius = 0.35;
+  int threads = 2;
+  bool quiet = false;
+};
+
+void add_roadmap_options(CLI::App& app, RoadmapOptions& o);
+// Loads the scene (floor at floor_z), builds or loads the roadmap, prints the cache message.
+void prepare_roadmap(const Context& ctx, const RoadmapOptions& o);
+
+std::vector<dc_sphere> roadmap_spheres(const Context& ctx);
+std::vector<dc_portal> roadmap_nodes(const Context& ctx);
+std::vector<dc_roadmap_edge> roadmap_edges(const Context& ctx);
+
+// Top view of the scene bounds, spheres and graph; callers add paths and write it.
+Svg roadmap_top_view(const Context& ctx, bool draw_edges);
+std::vector<std::pair<double, double>> xy_of(const dc_vec3* pts, int32_t n);
+
+}  // namespace host
