@@ -51,7 +51,7 @@ Source source_of(int segment, int m, int n) {
 
 }  // namespace
 
-C4System::C4System(std::vector<double> durations) : durations_(std::move(durations)) {
+C4System::C4System(std::vector<double> durations, Energy energy) : durations_(std::move(durations)) {
   const int n = segment_count();
   if (n < 1) fail(Status::InvalidArgument, "a trajectory needs at least 2 key points, got ", n + 1);
   for (int i = 0; i < n; ++i)
@@ -86,6 +86,7 @@ C4System::C4System(std::vector<double> durations) : durations_(std::move(duratio
   S_ = m > 0 ? Eigen::MatrixXd(-M.partialPivLu().solve(B)) : Eigen::MatrixXd::Zero(0, n + 1);
   if (!S_.allFinite()) fail(Status::Degenerate, "the C4 system is singular for these segment durations");
 
+  if (energy == Energy::Skip) return;
   Q_ = Eigen::MatrixXd::Zero(n + 1, n + 1);
   Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, n + 1);
   for (int i = 0; i < n; ++i) {
@@ -119,6 +120,7 @@ PiecewiseQuintic C4System::interpolate(const KeyMatrix& keys) const {
 }
 
 double C4System::jerk_integral(const KeyMatrix& keys) const {
+  if (Q_.size() == 0) fail(Status::Internal, "C4System::jerk_integral on a system built without its energy form");
   return (keys.transpose() * Q_ * keys).trace();
 }
 

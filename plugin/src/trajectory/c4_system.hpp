@@ -18,15 +18,17 @@ using KeyMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // row j = key poin
 
 class C4System {
  public:
-  // durations.size() >= 1, each > 0.
-  explicit C4System(std::vector<double> durations);
+  // durations.size() >= 1, each > 0. The energy form costs O(n^3); interpolation alone
+  // (re-timing) skips it.
+  enum class Energy { Compute, Skip };
+  explicit C4System(std::vector<double> durations, Energy energy = Energy::Compute);
 
   int segment_count() const { return static_cast<int>(durations_.size()); }
   const std::vector<double>& durations() const { return durations_; }
   // (2(n-1)) x (n+1): rows 2(j-1), 2(j-1)+1 give v_j, a_j of interior joint j.
   const Eigen::MatrixXd& joint_map() const { return S_; }
   // (n+1) x (n+1), symmetric positive semi-definite: sum over axes of k_a^T Q k_a is the
-  // integral of the squared jerk.
+  // integral of the squared jerk. Empty when built with Energy::Skip.
   const Eigen::MatrixXd& energy() const { return Q_; }
 
   // The C4 curve through the key points ((n+1) x 3).

@@ -60,7 +60,7 @@ std::vector<SegmentPeaks> measure_peaks(const PiecewiseQuintic& curve) {
 RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits) {
   const double original = total(durations);
   RetimeResult r;
-  r.curve = C4System(durations).interpolate(keys);
+  r.curve = C4System(durations, C4System::Energy::Skip).interpolate(keys);
   auto peaks = measure_peaks(r.curve);
   for (int round = 0; round < kLocalRounds; ++round) {
     bool changed = false;
@@ -70,14 +70,14 @@ RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const 
     }
     if (!changed) break;
     r.retimed = true;
-    r.curve = C4System(durations).interpolate(keys);
+    r.curve = C4System(durations, C4System::Energy::Skip).interpolate(keys);
     peaks = measure_peaks(r.curve);
   }
   const double worst = ratio(overall(peaks), limits);
   if (worst > 1) {
     r.retimed = true;
     for (double& T : durations) T *= worst * kRetimeMargin;
-    r.curve = C4System(durations).interpolate(keys);
+    r.curve = C4System(durations, C4System::Energy::Skip).interpolate(keys);
     peaks = measure_peaks(r.curve);
   }
   r.peak = overall(peaks);

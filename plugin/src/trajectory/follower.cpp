@@ -65,14 +65,19 @@ FollowGoal TimeFreeFollower::step(double dt, const Vec3& drone, double input, Fo
   double a = mode == FollowInput::Acceleration
                  ? std::clamp(input, -amax, amax)
                  : std::clamp((std::clamp(input, 0.0, s_.max_speed) - g.speed) / dt, -amax, amax);
-  double v = std::clamp(g.speed + a * dt, 0.0, s_.max_speed);
-  // Brake in time to stop at the end of the curve.
+  double v = g.speed + a * dt;
+  // Brake in time to stop at the end: the largest v whose discrete stopping distance at
+  // max_acceleration, v^2 / 2a + v dt, fits in what is left. The acceleration clamp wins
+  // over the brake, so the speed never changes by more than max_acceleration * dt.
   const double start = std::max(g.goal_u, g.closest_u);
-  v = std::min(v, std::sqrt(2 * amax * std::max(0.0, g.length - start)));
-  a = (v - g.speed) / dt;
-  g.speed = v;
+  const double left = std::max(0.0, g.length - start);
+  const double v_brake = amax * (-dt + std::sqrt(dt * dt + 2 * left / amax));
+  v = std::clamp(std::max(std::min(v, v_brake), g.speed - amax * dt), 0.0, s_.max_speed);
   g.goal_u = std::min({start + v * dt, g.length, g.closest_u + s_.max_lead});
   g.goal_u = std::max(g.goal_u, goal_.goal_u);
+  if (g.goal_u >= g.length && v <= amax * dt) v = 0;
+  a = (v - g.speed) / dt;
+  g.speed = v;
   const Vec3 T = arc_.tangent(g.goal_u);
   g.position = arc_.point(g.goal_u);
   g.velocity = T * v;

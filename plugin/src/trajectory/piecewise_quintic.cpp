@@ -9,10 +9,12 @@ namespace dronecine::trajectory {
 
 Eigen::Matrix<double, 1, 6> derivative_row(double s, int order) {
   Eigen::Matrix<double, 1, 6> r = Eigen::Matrix<double, 1, 6>::Zero();
+  double power = 1.0;  // s^(k - order), built up instead of std::pow (this is the hot path)
   for (int k = order; k < 6; ++k) {
     double falling = 1.0;
     for (int m = 0; m < order; ++m) falling *= k - m;
-    r(k) = falling * std::pow(s, k - order);
+    r(k) = falling * power;
+    power *= s;
   }
   return r;
 }

@@ -240,24 +240,44 @@ const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// Building an IpoptApplication registers and parses several hundred options, which costs
+// more than solving a 40-portal problem; each thread keeps one and re-sets the options that
+// vary per call. Thread-local because a context is used by one thread at a time but
+// different contexts may run on different threads.
+Ipopt::IpoptApplication* ipopt_app() {
+  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  thread_local bool ready = false;
+  if (!ready) {
+    app = IpoptApplicationFactory();
+    auto opts = app->Options();
+    opts->SetIntegerValue("print_level", 0);
+    opts->SetStringValue("sb", "yes");
+    opts->SetNumericValue("constr_viol_tol", 1e-9);
+    // Monotone (Fiacco-McCormick) barrier: on these small convex problems it needs about
+    // as many iterations as the adaptive strategy without its costly quality-function oracle.
+    opts->SetStringValue("mu_strategy", "monotone");
+    // The Hessian is exact (eval_h), so no quasi-Newton.
+    opts->SetStringValue("hessian_approximation", "exact");
+    // MUMPS by default reserves ten times its workspace estimate; for these small KKT systems
+    // touching that memory costs more than the factorisation (Ipopt grows it if ever needed).
+    opts->SetIntegerValue("mumps_mem_percent", 10);
+    // No options file: results must not depend on the working directory.
+    if (app->Initialize("") != Ipopt::Solve_Succeeded) return nullptr;
+    ready = true;
+  }
+  return Ipopt::GetRawPtr(app);
+}
+
 SolveOutcome solve_ipopt(const Problem& p, const SmoothSettings& s) {
   Ipopt::SmartPtr<PortalNlp> nlp = new PortalNlp(p);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  auto opts = app->Options();
-  opts->SetIntegerValue("print_level", 0);
-  opts->SetStringValue("sb", "yes");
-  opts->SetIntegerValue("max_iter", s.max_iterations);
-  opts->SetNumericValue("tol", s.tolerance);
-  opts->SetNumericValue("constr_viol_tol", 1e-9);
-  opts->SetStringValue("mu_strategy", "adaptive");
-  // The Hessian is exact (eval_h), so no quasi-Newton; no options file: results must not
-  // depend on the working directory.
-  opts->SetStringValue("hessian_approximation", "exact");
   SolveOutcome out{p.z0, SmoothStatus::SolverFailed, "", 0};
-  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+  Ipopt::IpoptApplication* app = ipopt_app();
+  if (!app) {
     out.message = "Ipopt initialisation failed";
     return out;
   }
+  app->Options()->SetIntegerValue("max_iter", s.max_iterations);
+  app->Options()->SetNumericValue("tol", s.tolerance);
   const auto status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   out.message = ipopt_status_name(status);
   if (auto stats = app->Statistics(); Ipopt::IsValid(stats)) out.iterations = stats->IterationCount();
