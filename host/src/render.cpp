@@ -53,6 +53,52 @@ Rgb shade(const dc_ray_hit& h, const dc_vec3& dir) {
   return out;
 }
 
+double ray_sphere(const dc_vec3& o, const dc_vec3& d, const dc_vec3& c, double r) {
+  const dc_vec3 oc{o.x - c.x, o.y - c.y, o.z - c.z};
+  const double b = dot(oc, d), cc = dot(oc, oc) - r * r, disc = b * b - cc;
+  if (disc < 0) return INFINITY;
+  const double t = -b - std::sqrt(disc);
+  return t > 0 ? t : INFINITY;
+}
+
+// Vertical capsule between z0 and z1 about (c.x, c.y) of radius r.
+double ray_capsule(const dc_vec3& o, const dc_vec3& d, const dc_vec3& c, double z0, double z1, double r) {
+  double best = std::min(ray_sphere(o, d, {c.x, c.y, z0}, r), ray_sphere(o, d, {c.x, c.y, z1}, r));
+  const double a = d.x * d.x + d.y * d.y;
+  if (a > 1e-12) {
+    const double ox = o.x - c.x, oy = o.y - c.y, b = ox * d.x + oy * d.y, cc = ox * ox + oy * oy - r * r;
+    const double disc = b * b - a * cc;
+    if (disc >= 0) {
+      const double t = (-b - std::sqrt(disc)) / a, z = o.z + t * d.z;
+      if (t > 0 && z >= z0 && z <= z1) best = std::min(best, t);
+    }
+  }
+  return best;
+}
+
+// Nearest prop along the ray and its shade, if nearer than max_t.
+bool shade_props(const std::vector<Prop>& props, const dc_vec3& o, const dc_vec3& d, double max_t, Rgb& out) {
+  double best = max_t;
+  const Prop* hit = nullptr;
+  bool head = false;
+  for (const auto& p : props) {
+    if (p.kind == Prop::Drone) {
+      const double t = ray_sphere(o, d, p.head, 0.3);
+      if (t < best) { best = t; hit = &p; head = true; }
+      continue;
+    }
+    const double th = ray_sphere(o, d, p.head, 0.13);
+    if (th < best) { best = th; hit = &p; head = true; }
+    const double tb = ray_capsule(o, d, p.head, p.floor_z + 0.2, p.head.z - 0.35, 0.2);
+    if (tb < best) { best = tb; hit = &p; head = false; }
+  }
+  if (!hit) return false;
+  const double shade = 0.55 + 0.45 * std::clamp(-d.z * 0.3 + 0.7, 0.0, 1.0);
+  const Rgb base = head && hit->kind == Prop::Person ? Rgb{225, 190, 160} : hit->colour;
+  out = {static_cast<uint8_t>(base.r * shade), static_cast<uint8_t>(base.g * shade), static_cast<uint8_t>(base.b * shade)};
+  return true;
+}
+
 }  // namespace
 
 void look_at(ShotCamera& cam, const dc_vec3& from, const dc_vec3& to) {
@@ -76,7 +122,7 @@ std::optional<dc_vec2> project(const ShotCamera& cam, const dc_vec3& p) {
   return screen_to_pixel(cam, dot(v, b.right) / depth / th, dot(v, b.up) / depth / (th / aspect));
 }
 
-Image render(const Context& ctx, const ShotCamera& cam) {
+Image render(const Context& ctx, const ShotCamera& cam, const std::vector<Prop>& props) {
   if (cam.width <= 0 || cam.height <= 0 || cam.width > 8192 || cam.height > 8192)
     throw HostError("image size must be within 1..8192 pixels, got " + std::to_string(cam.width) + "x" +
                     std::to_string(cam.height));
@@ -97,7 +143,13 @@ Image render(const Context& ctx, const ShotCamera& cam) {
       dirs[x] = {d.x / n, d.y / n, d.z / n};
     }
     ctx.check(dc_scene_raycast(ctx.get(), origins.data(), dirs.data(), cam.width, 1e4, hits.data()), "ray casting");
-    for (int x = 0; x < cam.width; ++x) img.set(x, y, shade(hits[x], dirs[x]));
+    for (int x = 0; x < cam.width; ++x) {
+      Rgb c;
+      if (!props.empty() && shade_props(props, cam.position, dirs[x], hits[x].hit ? hits[x].distance : INFINITY, c))
+        img.set(x, y, c);
+      else
+        img.set(x, y, shade(hits[x], dirs[x]));
+    }
   }
   return img;
 }

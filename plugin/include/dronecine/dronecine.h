@@ -854,6 +854,9 @@ typedef struct dc_drone_output {
   int32_t framing;         /* slaves: index of the library framing assigned, -1 none */
   int32_t hard_conflicts;  /* conflicts of the current assignment involving this drone */
   int32_t soft_conflicts;
+  int32_t framed_count;    /* targets the camera frames now (0: none) */
+  dc_target_id framed[2];  /* ... which ones */
+  dc_vec2 framed_screen[2];/* ... and where on screen they are wanted */
 } dc_drone_output;
 
 /* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,

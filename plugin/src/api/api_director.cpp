@@ -73,6 +73,13 @@ void fill_outputs(dc_context* ctx) {
     o.framing = out.framing;
     o.hard_conflicts = out.hard_conflicts;
     o.soft_conflicts = out.soft_conflicts;
+    if (d.frames_targets && (d.mode == director::Mode::Framing || d.mode == director::Mode::Sketch)) {
+      o.framed_count = d.view.target_count;
+      for (int i = 0; i < d.view.target_count; ++i) {
+        o.framed[i] = {d.view.targets[i].index, d.view.targets[i].generation};
+        o.framed_screen[i] = {d.view.screen[i].x(), d.view.screen[i].y()};
+      }
+    }
     ctx->step_results.push_back(o);
   });
 }

@@ -1,0 +1,111 @@
+#pragma once
+// A scenario run: the director loop of the reference host. Each tick the actors and scripted
+// obstacles move, the timeline's requests fire, the tracked drone states go into dc_step,
+// and the commands come back out to the drones (the simulator here; `fly` sends them to
+// real AR.Drones). Everything is recorded for the outputs.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render.hpp"
+#include "scenario.hpp"
+#include "sim/quadrotor.hpp"
+#include "sim/scripted.hpp"
+
+namespace host {
+
+namespace sim = dronecine::sim;
+
+struct Sample {  // one drone, one tick
+  double t = 0;
+  dc_drone_state state{};
+  double gimbal_tilt = 0;
+  dc_drone_output out{};
+  dc_framing_metrics framing{};  // actual against requested (zeros when not framing)
+  int framed = 0;                // 1 if `framing` is meaningful
+  int targets_visible = 0;       // framed targets on screen and unoccluded
+  double tracking_error = -1;    // m from the current smoothed trajectory (-1: none)
+  double clearance = 0;          // m to static geometry and obstacles
+};
+
+struct RunDrone {
+  std::string name;
+  dc_drone_id id{};
+  dc_drone_settings settings{};
+  std::unique_ptr<sim::Quadrotor> quad;
+  std::vector<Sample> samples;
+  std::vector<std::vector<dc_vec3>> paths;    // every planned polyline
+  std::vector<std::vector<dc_vec3>> curves;   // every smoothed trajectory (sampled)
+  std::vector<dc_vec3> curve;                 // the current one, for tracking error
+  std::vector<int> framed_targets;            // indices into RunTarget of the current request
+  std::vector<dc_vec2> framed_screen;
+};
+
+struct RunTarget {
+  std::string name;
+  dc_target_id id{};
+  sim::TargetTrack track;
+  double yaw = 0;
+  std::vector<dc_vec3> path;  // sampled head positions
+};
+
+struct TimelineEvent {
+  double t = 0;
+  nlohmann::json what;
+  bool done = false;
+};
+
+struct ShotRequest {
+  double t = 0;
+  std::string name;
+};
+
+class ScenarioRun {
+ public:
+  ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet);
+  // Advances one tick of dt seconds.
+  void tick();
+  bool finished() const { return t_ >= duration_ - 1e-9; }
+  double time() const { return t_; }
+  double dt() const { return dt_; }
+
+  std::vector<RunDrone>& drones() { return drones_; }
+  std::vector<RunTarget>& targets() { return targets_; }
+  const std::vector<ShotRequest>& shots() const { return shots_; }
+  // Camera of drone i as flown now, and the actors and other drones as props.
+  ShotCamera camera_of(int i, int width, int height) const;
+  std::vector<Prop> props_for(int i) const;
+  uint64_t trajectory_hash() const { return hash_; }
+  double roadmap_ms() const { return roadmap_ms_; }
+  std::string roadmap_summary() const { return roadmap_summary_; }
+  int obstacle_count() const { return static_cast<int>(obstacles_.size()); }
+  const nlohmann::json& doc() const { return sc_.doc; }
+
+ private:
+  void load_roadmap(bool quiet);
+  void load_targets();
+  void load_obstacles();
+  void load_drones();
+  void fire(const nlohmann::json& e);
+  dc_view_request view_from(const nlohmann::json& j, RunDrone& d);
+  void record(int i, const dc_drone_output& out);
+  void move_world(double t);
+
+  const Context& ctx_;
+  const Scenario& sc_;
+  double t_ = 0, dt_ = 1.0 / 30, duration_ = 20;
+  double floor_z_ = 0;
+  std::vector<RunDrone> drones_;
+  std::vector<RunTarget> targets_;
+  std::vector<std::pair<dc_obstacle_id, sim::ScriptedObstacle>> obstacles_;
+  std::vector<TimelineEvent> timeline_;
+  std::vector<ShotRequest> shots_;
+  uint64_t hash_ = 1469598103934665603ull;
+  double roadmap_ms_ = 0;
+  std::string roadmap_summary_;
+};
+
+int find_drone(const std::vector<RunDrone>& drones, const std::string& name);
+int find_target(const std::vector<RunTarget>& targets, const std::string& name);
+
+}  // namespace host
