@@ -23,6 +23,7 @@ FirstOrderQuadrotor::FirstOrderQuadrotor(FirstOrderQuadrotorParams p) : p_(p) {
                    p.hover_brake_time, p.gravity})
     if (!std::isfinite(v) || v <= 0)
       throw std::invalid_argument("FirstOrderQuadrotorParams: every parameter must be positive, got " + std::to_string(v));
+  if (!std::isfinite(p.ground_z)) throw std::invalid_argument("FirstOrderQuadrotorParams.ground_z must be finite");
   if (!std::isfinite(p.drag) || p.drag < 0)
     throw std::invalid_argument("FirstOrderQuadrotorParams.drag must be >= 0, got " + std::to_string(p.drag));
 }
@@ -31,7 +32,7 @@ void FirstOrderQuadrotor::reset(const Eigen::Vector3d& position, double yaw) {
   s_ = AirframeState{};
   s_.position = position;
   s_.yaw = yaw;
-  s_.on_ground = position.z() <= 0;
+  s_.on_ground = position.z() <= p_.ground_z;
 }
 
 void FirstOrderQuadrotor::step(double dt, const AirframeCommand& cmd) {
@@ -70,12 +71,12 @@ void FirstOrderQuadrotor::substep(double dt, const AirframeCommand& cmd) {
   else if (!s_.on_ground) s_.velocity.z() -= g * dt;  // motors cut in the air: it falls
   s_.position += s_.velocity * dt;
 
-  if (s_.position.z() <= 0 && s_.velocity.z() <= 0) {
-    s_.position.z() = 0;
+  if (s_.position.z() <= p_.ground_z && s_.velocity.z() <= 0) {
+    s_.position.z() = p_.ground_z;
     s_.velocity.setZero();
     s_.on_ground = true;
     if (!powered) s_.roll = s_.pitch = 0;
-  } else if (s_.position.z() > 0) {
+  } else if (s_.position.z() > p_.ground_z) {
     s_.on_ground = false;
   }
 }

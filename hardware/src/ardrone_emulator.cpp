@@ -33,7 +33,8 @@ EmulatorConfig validated(EmulatorConfig c) {
 
 ArDroneEmulator::ArDroneEmulator(EmulatorConfig config, std::unique_ptr<Airframe> airframe)
     : config_(validated(std::move(config))),
-      airframe_(airframe ? std::move(airframe) : std::make_unique<FirstOrderQuadrotor>()),
+      airframe_(airframe ? std::move(airframe)
+                         : std::make_unique<FirstOrderQuadrotor>(FirstOrderQuadrotorParams{.ground_z = config_.start_position.z()})),
       at_socket_(Endpoint{config_.bind_ip, config_.at_port}),
       nav_socket_(Endpoint{config_.bind_ip, config_.navdata_port}) {
   airframe_->reset(config_.start_position, config_.start_yaw);
@@ -183,7 +184,8 @@ void ArDroneEmulator::update_flight(double, double dt) {
   // Bounded: dt <= kMaxCatchUp, so at most kMaxCatchUp / kMaxAirframeStep steps.
   for (double left = dt; left > 1e-12; left -= kMaxAirframeStep) airframe_->step(std::min(left, kMaxAirframeStep), cmd);
   const AirframeState s = airframe_->state();
-  if (control_ == S::TakingOff && s.position.z() >= config_.takeoff_altitude) control_ = S::Hovering;
+  if (control_ == S::TakingOff && s.position.z() - config_.start_position.z() >= config_.takeoff_altitude)
+    control_ = S::Hovering;
   if (control_ == S::Landing && s.on_ground) control_ = S::Landed;
   if (cmd.motors_on) battery_ = std::max(0.0, battery_ - config_.battery_drain_per_s * dt);
 }
@@ -201,7 +203,7 @@ void ArDroneEmulator::send_navdata(double now) {
     d.theta_mdeg = static_cast<float>(s.pitch * kRadToMilliDeg);
     d.phi_mdeg = static_cast<float>(s.roll * kRadToMilliDeg);
     d.psi_mdeg = static_cast<float>(-s.yaw * kRadToMilliDeg);  // the SDK's heading is clockwise
-    d.altitude_mm = static_cast<int32_t>(std::lround(s.position.z() * 1000));
+    d.altitude_mm = static_cast<int32_t>(std::lround((s.position.z() - config_.start_position.z()) * 1000));
     d.vx_mm_s = static_cast<float>(s.velocity.dot(fwd) * 1000);
     d.vy_mm_s = static_cast<float>(s.velocity.dot(right) * 1000);
     d.vz_mm_s = static_cast<float>(s.velocity.z() * 1000);

@@ -303,3 +303,18 @@ TEST(LinkEmulator, NonFiniteMotionHovers) {
   r.link.move({std::nan(""), 0, 0, 0});
   EXPECT_NE(r.link.last_error().find("non-finite"), std::string::npos);
 }
+
+TEST(LinkEmulator, AltitudeIsMeasuredFromTheFloorItStartsOn) {
+  EmulatorConfig ec;
+  ec.start_position = {1, 1, 0.5};  // a stage floor 0.5 m above the world origin
+  Rig r(ec);
+  ASSERT_TRUE(r.connect());
+  ASSERT_TRUE(r.link.trim());
+  ASSERT_TRUE(r.link.takeoff());
+  ASSERT_TRUE(r.run_until([&] { return r.link.state() == LinkState::Flying; }, 8.0));
+  EXPECT_NEAR(r.link.telemetry().altitude_m, 1.0, 0.1);
+  EXPECT_NEAR(r.emu.truth().position.z(), 1.5, 0.1);
+  ASSERT_TRUE(r.link.land());
+  ASSERT_TRUE(r.run_until([&] { return r.link.state() == LinkState::Landed; }, 10.0));
+  EXPECT_NEAR(r.emu.truth().position.z(), 0.5, 1e-9) << "it lands on its floor, not at z = 0";
+}

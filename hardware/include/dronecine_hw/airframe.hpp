@@ -42,6 +42,7 @@ struct FirstOrderQuadrotorParams {
   double drag = 0.5;                    // 1/s; linear drag on horizontal velocity
   double hover_brake_time = 0.6;        // s; how fast the firmware's hover cancels drift
   double gravity = 9.81;
+  double ground_z = 0.0;  // m; the floor it takes off from and lands on
 };
 
 class FirstOrderQuadrotor final : public Airframe {

@@ -32,6 +32,8 @@ struct EmulatorConfig {
   double takeoff_altitude = 1.0;     // m; the firmware climbs to about 1 m and hovers
   double landing_gaz = 0.7;          // fraction of max vertical speed used to descend
   double battery_drain_per_s = 0.05; // percent per second in flight (about 12 min)
+  // On the floor: its z is the ground the built-in airframe lands on and the zero of the
+  // navdata altitude (the drone's ultrasound measures height above ground).
   Eigen::Vector3d start_position = Eigen::Vector3d::Zero();
   double start_yaw = 0;
   int max_datagrams_per_tick = 64;

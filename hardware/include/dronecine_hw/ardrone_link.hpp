@@ -23,8 +23,9 @@ struct LinkConfig {
   uint16_t navdata_port = 5554;
   std::string local_ip = "0.0.0.0";  // tests bind 127.0.0.1
   uint16_t local_port = 0;           // 0: any free port (the drone answers the trigger's source)
-  // Seconds between AT datagrams; the guide asks for one at least every 30 ms.
-  double send_interval = 0.02;
+  // Least seconds between periodic AT datagrams. The guide asks for one at least every 30 ms;
+  // 15 ms means a 50 Hz caller sends on every tick despite its jitter.
+  double send_interval = 0.015;
   double keepalive_max = 0.03;          // a gap above this is counted in LinkStats::late_sends
   double trigger_resend_after = 0.25;   // navdata silence that makes us re-send the trigger
   double link_loss_after = 1.0;         // navdata silence that counts as link loss (lands)
