@@ -87,6 +87,7 @@ void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& l
     if (c.valid && scene) c.collides = scene->sphere_collides(c.destination, drone.radius);
     if (c.valid) c.cost = cost ? cost(d, drone.position, c.destination) : (c.destination - drone.position).norm();
     if (!std::isfinite(c.cost)) c.collides = true;  // unreachable: as bad as inside a wall
+    if (std::find(drone.excluded.begin(), drone.excluded.end(), c.framing) != drone.excluded.end()) c.collides = true;
     candidates_[d].push_back(c);
   }
 }

@@ -39,6 +39,7 @@ struct CoordDrone {
   bool master = false;
   geometry::DroneConfig master_pose;  // master only: its current configuration (frustum)
   int framing = -1;                   // slaves: assigned library index, -1 none
+  std::vector<int> excluded;          // slaves: framings known unreachable (treated as hard)
 };
 
 // Cost of flying from a drone's position to a destination: the roadmap path length in the

@@ -73,9 +73,10 @@ MinConflictResult min_conflict(const AssignmentProblem& p, std::vector<int> a, c
     }
     if (pick < 0) break;  // no conflicts left, or every conflicting drone is in a local minimum
     int choice = a[pick];
-    double choice_v = pick_c + s.cost_weight * p.cost(pick, a[pick]);
+    const auto penalty = [&](int c) { return c == input[pick] ? 0.0 : s.switch_penalty; };
+    double choice_v = pick_c + s.cost_weight * p.cost(pick, a[pick]) + penalty(a[pick]);
     for (int c = 0; c < p.candidate_count(pick); ++c) {
-      const double v = conflicts_with(p, a, pick, c) + s.cost_weight * p.cost(pick, c);
+      const double v = conflicts_with(p, a, pick, c) + s.cost_weight * p.cost(pick, c) + penalty(c);
       if (v < choice_v - 1e-12) {
         choice = c;
         choice_v = v;

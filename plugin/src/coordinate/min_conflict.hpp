@@ -27,6 +27,9 @@ struct MinConflictSettings {
   // The paper minimises c(d) + f(d, s): conflicts plus the move cost. Costs are scaled so a
   // soft conflict (weight 1) outweighs cost_weight * cost.
   double cost_weight = 0.05;
+  // Added to every candidate other than the drone's input one: changes of framing must buy
+  // at least this much (in soft-conflict units), so equal options do not flip-flop per frame.
+  double switch_penalty = 0.5;
 };
 
 struct MinConflictResult {

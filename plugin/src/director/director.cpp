@@ -240,6 +240,8 @@ void Director::update_drone(const World& w, Drone& d, double dt) {
   d.out.planning_ms = d.out.smoothing_ms = 0;
   d.out.mode = d.mode;
   d.since_plan += dt;
+  for (auto it = d.excluded_framings.begin(); it != d.excluded_framings.end();)
+    it = (it->second -= dt) <= 0 ? d.excluded_framings.erase(it) : std::next(it);
   if (d.mode == Mode::Framing) {
     d.out.viewpoint = viewpoint(d);
     const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&

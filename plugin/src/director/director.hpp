@@ -32,6 +32,8 @@ struct DirectorSettings {
   double framing_speed_fraction = 0.6;
   // Closer than this to the end of the path the drone tracks the live viewpoint (metres).
   double end_capture = 0.3;
+  // A slave framing whose plan failed is not assigned again for this long (seconds).
+  double exclusion_time = 3.0;
 };
 
 // What a step reads besides the drones: the static scene with its obstacles, and the

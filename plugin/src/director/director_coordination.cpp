@@ -42,6 +42,7 @@ void Director::coordinate_slaves(const World& w) {
     c.master_pose.yaw = d.state.yaw;
     c.master_pose.tilt = d.state.tilt;
     c.framing = d.out.framing;
+    for (const auto& [f, left] : d.excluded_framings) c.excluded.push_back(f);
     ids.push_back(id);
     cds.push_back(c);
   });

@@ -81,6 +81,18 @@ void Director::plan(const World& w, Drone& d) {
       req.occlusion_weight = d.view.occlusion_weight;
       req.motion = motion;
       path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
+      const bool failed = path.status == plan::PlanStatus::NoPath || path.status == plan::PlanStatus::InvalidStart ||
+                          path.status == plan::PlanStatus::InvalidGoal;
+      if (failed && !w.tags->regions().empty()) {
+        // A slave that starts inside the master's frustum, or whose destination's sphere
+        // touches it, still has to get there: plan once without the frustum region.
+        const auto regions = w.tags->regions();
+        w.tags->set_regions({});
+        w.tags->update(*w.map, w.scene->obstacles());
+        path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
+        w.tags->set_regions(regions);
+        w.tags->update(*w.map, w.scene->obstacles());
+      }
     } else {
       path = straight_line(w, start, goal, d.spec.radius);
     }
@@ -126,7 +138,12 @@ void Director::plan(const World& w, Drone& d) {
   d.out.plan_status = path.status;
   d.since_plan = 0;
   d.needs_plan = false;
-  if (!path.found()) return;  // keep flying the previous curve (or holding) and say so
+  if (!path.found()) {
+    // Keep flying the previous curve (or holding) and say so; a slave's framing that cannot
+    // be reached is left out of the next assignments for a while.
+    if (d.assigned_viewpoint && d.out.framing >= 0) d.excluded_framings[d.out.framing] = settings_.exclusion_time;
+    return;
+  }
   dedupe(path);
   d.path = path;
   d.out.replanned = true;
@@ -174,7 +191,6 @@ void Director::orient(Drone& d, const Vec3& eye) {
 }
 
 void Director::follow(const World& w, Drone& d, double dt) {
-  (void)w;
   control::Reference ref;
   if (d.follower && d.mode != Mode::Idle) {
     const double speed = d.mode == Mode::Framing ? settings_.framing_speed_fraction * d.spec.limits.max_speed : d.speed_input;
@@ -184,7 +200,12 @@ void Director::follow(const World& w, Drone& d, double dt) {
     ref.acceleration = g.acceleration;
     d.out.progress = g.length > 0 ? g.goal_u / g.length : 1.0;
     const bool at_end = g.finished || g.length - g.goal_u < settings_.end_capture;
-    if (d.mode == Mode::Framing && at_end) {
+    // Past the end of its path the drone follows the moving viewpoint directly, but only
+    // near the path's end and along a free segment; anything else waits for a new plan.
+    const bool chase = d.mode == Mode::Framing && at_end &&
+                       (d.out.viewpoint - d.curve->evaluate(d.curve->duration())).norm() < settings_.replan_distance &&
+                       (!w.scene || plan::segment_free(*w.scene, d.out.goal, d.out.viewpoint, d.spec.radius));
+    if (chase) {
       // The targets keep moving after the path ends: chase the live viewpoint, speed-limited.
       const Vec3 gap = d.out.viewpoint - d.out.goal;
       const double step = d.spec.limits.max_speed * settings_.framing_speed_fraction * dt;

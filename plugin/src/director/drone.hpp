@@ -1,6 +1,7 @@
 #pragma once
 // The director's view of one drone: what it is (spec), where the tracker says it is (state),
 // what the user asked of it (request) and what it is doing about it (plan, curve, follower).
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -94,6 +95,8 @@ struct Drone {
   // Slaves: the coordinator's destination for the assigned framing (replaces the DTS
   // viewpoint of the view request).
   std::optional<Vec3> assigned_viewpoint;
+  // Slaves: framings whose plan failed, with the seconds before they may be tried again.
+  std::map<int, double> excluded_framings;
 };
 
 }  // namespace dronecine::director
