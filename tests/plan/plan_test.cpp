@@ -156,11 +156,11 @@ TEST_P(RandomGraphs, AStarWithEuclideanHeuristicEqualsDijkstra) {
     };
     ws.reset(n);
     const auto a = astar(ws, {{0, 0.0}}, [&](int64_t v) { return v == goal; }, expand,
-                         [&](int64_t v, double) { return (p[v] - p[goal]).norm(); }, 1 << 20);
+                         [&](int64_t v) { return (p[v] - p[goal]).norm(); }, 1 << 20);
     const double ga = a.goal >= 0 ? ws.g(a.goal) : INFINITY;
     ws.reset(n);
     const auto d = astar(ws, {{0, 0.0}}, [&](int64_t v) { return v == goal; }, expand,
-                         [](int64_t, double) { return 0.0; }, 1 << 20);
+                         [](int64_t) { return 0.0; }, 1 << 20);
     const double gd = d.goal >= 0 ? ws.g(d.goal) : INFINITY;
     if (std::isinf(gd)) {
       EXPECT_TRUE(std::isinf(ga));

@@ -74,13 +74,14 @@ struct SearchOutcome {
   int64_t expansions = 0;
 };
 
-// expand(u, relax) calls relax(v, edge_cost) for each successor; h(v, g) is the heuristic of
-// state v reached with cost g (the sketch planner's heuristic depends on g).
-template <typename IsGoal, typename Expand, typename Heuristic>
-SearchOutcome astar(SearchSpace& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
-                    Expand&& expand, Heuristic&& h, int64_t max_expansions) {
+// expand(u, relax) calls relax(v, edge_cost) for each successor; priority(v, g) orders the
+// open list for state v reached with cost g: g + h(v) for A*, g for Dijkstra, and the
+// sketch planner's own potential.
+template <typename IsGoal, typename Expand, typename Priority>
+SearchOutcome best_first(SearchSpace& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
+                         Expand&& expand, Priority&& priority, int64_t max_expansions) {
   SearchOutcome out;
-  for (const auto& [s, g] : sources) ws.relax(s, g, -1, g + h(s, g));
+  for (const auto& [s, g] : sources) ws.relax(s, g, -1, priority(s, g));
   for (int64_t u = ws.pop(); u >= 0; u = ws.pop()) {
     if (is_goal(u)) {
       out.goal = u;
@@ -93,10 +94,17 @@ SearchOutcome astar(SearchSpace& ws, const std::vector<std::pair<int64_t, double
     const double gu = ws.g(u);
     expand(u, [&](int64_t v, double cost) {
       const double gv = gu + cost;
-      ws.relax(v, gv, u, gv + h(v, gv));
+      ws.relax(v, gv, u, priority(v, gv));
     });
   }
   return out;
+}
+
+// A* proper: h(v) must be admissible for the first goal popped to be optimal.
+template <typename IsGoal, typename Expand, typename Heuristic>
+SearchOutcome astar(SearchSpace& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
+                    Expand&& expand, Heuristic&& h, int64_t max_expansions) {
+  return best_first(ws, sources, is_goal, expand, [&](int64_t v, double g) { return g + h(v); }, max_expansions);
 }
 
 // State ids from a goal back to its source.

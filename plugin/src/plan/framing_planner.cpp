@@ -80,7 +80,7 @@ class FramingSearch {
     const auto res = astar(
         pl_.ws_, {{n_, 0.0}}, [&](int64_t u) { return u == n_ + 1; },
         [&](int64_t u, auto&& relax) { expand(static_cast<int32_t>(u), relax); },
-        [&](int64_t v, double) { return heuristic(static_cast<int32_t>(v)); }, req_.max_expansions);
+        [&](int64_t v) { return heuristic(static_cast<int32_t>(v)); }, req_.max_expansions);
     out.expansions = res.expansions;
     if (res.timeout) return status(out, PlanStatus::Timeout);
     if (res.goal < 0) return status(out, PlanStatus::NoPath);
@@ -153,6 +153,8 @@ class FramingSearch {
 
   template <typename Relax>
   void relax_arc(Relax& relax, int32_t i, int32_t j, int32_t sphere, double metres) {
+    // The heuristic is consistent, so a closed node never improves: skip its tau evaluation.
+    if (pl_.ws_.closed(j)) return;
     const double c = arc(i, j, sphere, metres);
     if (std::isfinite(c)) relax(j, c);
   }

@@ -33,11 +33,12 @@ struct FramingRequest {
 };
 
 struct SketchRequest {
-  // The sketch is resampled at this spacing so an index step means a fixed distance.
-  double resample_step = 0.5;
-  // W of the paper: successors advance 1..W indices (W * step = 5 m covers the longest
-  // portal-to-portal edge of a 2 m sphere with margin, yet keeps loops longer than 5 m).
-  int32_t window = 10;
+  // The sketch is resampled at this spacing so an index step means a fixed distance; 1 m is
+  // about the spacing of portals, finer only multiplies virtual nodes.
+  double resample_step = 1.0;
+  // W of the paper: successors advance 1..W indices (W * step = 6 m covers the longest
+  // portal-to-portal edge of a 2 m sphere with margin, yet keeps loops longer than 6 m).
+  int32_t window = 6;
   std::optional<roadmap::MotionState> motion;
   int64_t max_expansions = 2000000;
 };

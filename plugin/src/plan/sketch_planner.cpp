@@ -1,7 +1,7 @@
-// Sketch mode (paper 6.2): A* over virtual nodes (n, m), n a roadmap node and m an index of
-// the resampled sketch S. (n1, m1) precedes (n2, m2) iff n1, n2 are adjacent and
+// Sketch mode (paper 6.2): best-first search over virtual nodes (n, m), n a roadmap node and m
+// an index of the resampled sketch S. (n1, m1) precedes (n2, m2) iff n1, n2 are adjacent and
 // m1 < m2 <= m1 + W. Cost c(v_s) = c(v_b) + (m_s - m_b) |S[m_s] - n_s|, heuristic
-// h(v_s) = c(v_s) / m_s (the average distance error), exactly as the paper states. Indices only
+// h_c(v_s) = c(v_s) / m_s (the average distance error), as the paper states. Indices only
 // grow, so a self-intersecting sketch is followed loop by loop instead of short-circuited.
 #include <algorithm>
 #include <cmath>
@@ -58,10 +58,10 @@ class SketchSearch {
     mark_goal_links();
     const auto sources = seeds();
     if (sources.empty()) return status(out, PlanStatus::NoPath);
-    const auto res = astar(
-        pl_.ws_, sources, [&](int64_t v) { return v % m_ == m_ - 1; },
+    const auto res = best_first(
+        pl_.ws_, sources, [&](int64_t v) { return has_goal_ ? v == goal_state() : v % m_ == m_ - 1; },
         [&](int64_t v, auto&& relax) { expand(v, relax); },
-        [&](int64_t v, double g) { return v % m_ == 0 ? 0.0 : g / static_cast<double>(v % m_); }, req_.max_expansions);
+        [&](int64_t v, double g) { return potential(v, g); }, req_.max_expansions);
     out.expansions = res.expansions;
     if (res.timeout) return status(out, PlanStatus::Timeout);
     if (res.goal < 0) return status(out, PlanStatus::NoPath);
@@ -82,6 +82,14 @@ class SketchSearch {
   static Path& status(Path& p, PlanStatus s) {
     p.status = s;
     return p;
+  }
+
+  // The paper's heuristic h_c = c / m, the average distance error so far, ranks the open list.
+  // Ranking by c + h_c instead turns the search into uniform-cost search over all N x M
+  // virtual nodes (3.9 s on the 30 x 30 m scene); the average error drives it along the sketch.
+  double potential(int64_t v, double g) const {
+    const int64_t m = v % m_;
+    return m == 0 ? g : g / static_cast<double>(m);
   }
 
   Vec3 position(int32_t id) const {
@@ -141,10 +149,12 @@ class SketchSearch {
     if (has_goal_ && pl_.goal_mark_[u] == pl_.goal_stamp_ && mb + req_.window >= m_ - 1) window_goal(relax, mb);
   }
 
-  // The inserted goal only exists at the last sketch index.
+  // The inserted goal only exists at the last sketch index; when it exists the search ends
+  // there, so an exact request ends exactly at the sketch's last point.
+  int64_t goal_state() const { return static_cast<int64_t>(n_ + 1) * m_ + (m_ - 1); }
   template <typename Relax>
   void window_goal(Relax& relax, int64_t mb) {
-    relax(static_cast<int64_t>(n_ + 1) * m_ + (m_ - 1), (m_ - 1 - mb) * (s_.back() - goal_.p).norm());
+    relax(goal_state(), (m_ - 1 - mb) * (s_.back() - goal_.p).norm());
   }
 
   Planner& pl_;
