@@ -543,8 +543,8 @@ DC_API dc_framing_plan_request dc_default_framing_plan_request(void);
 
 typedef struct dc_sketch_plan_request {
   int32_t size;              /* sizeof(dc_sketch_plan_request) */
-  double resample_step;      /* metres between resampled sketch points, > 0; default 0.5 */
-  int32_t window;            /* W: index advance per edge, 1..1000; default 10 */
+  double resample_step;      /* metres between resampled sketch points, > 0; default 1 */
+  int32_t window;            /* W: index advance per edge, 1..1000; default 6 */
   dc_drone_motion motion;    /* position is the sketch's first point */
   int32_t max_expansions;    /* >= 1; default 2000000 */
 } dc_sketch_plan_request;
