@@ -1,0 +1,286 @@
+// dronecine-host smooth POINTS.csv|json [-o curve.csv] [--svg plot.svg]
+// dronecine-host follow POINTS.csv|json [--gusts M/S2] [--seed N] [--time-free SPEED]
+//
+// POINTS: key points with optional portal disks, as the roadmap planner gives them.
+//   CSV, one per line: x,y,z[,nx,ny,nz,radius]   (blank lines, '#' comments and a header allowed)
+//   JSON: {"points": [{"p": [x, y, z], "normal": [nx, ny, nz], "radius": r}, ...]}
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "command.hpp"
+#include "sim/quadrotor.hpp"
+
+namespace host {
+namespace {
+
+struct KeyPoints {
+  std::vector<dc_vec3> points;
+  std::vector<dc_portal> portals;
+  bool has_portals = false;
+};
+
+dc_vec3 json_vec3(const nlohmann::json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw HostError(what + " must be an array [x, y, z]");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+KeyPoints load_json(std::ifstream& in, const std::string& path) {
+  KeyPoints k;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw HostError("'" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!j.contains("points") || !j["points"].is_array()) throw HostError("'" + path + "' needs a \"points\" array");
+  for (const auto& p : j["points"]) {
+    k.points.push_back(json_vec3(p.at("p"), "\"p\""));
+    dc_portal portal{k.points.back(), {1, 0, 0}, 0};
+    if (p.contains("normal")) portal.normal = json_vec3(p["normal"], "\"normal\""), k.has_portals = true;
+    portal.radius = p.value("radius", 0.0);
+    k.portals.push_back(portal);
+  }
+  return k;
+}
+
+KeyPoints load_csv(std::ifstream& in, const std::string& path) {
+  KeyPoints k;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    for (char& c : line) c = c == ',' ? ' ' : c;
+    std::istringstream fields(line);
+    std::vector<double> v;
+    for (double x; fields >> x;) v.push_back(x);
+    if (v.empty() && number == 1) continue;  // a header line
+    if (!fields.eof() || (v.size() != 3 && v.size() != 7))
+      throw HostError(path + ":" + std::to_string(number) + ": expected x,y,z or x,y,z,nx,ny,nz,radius");
+    k.points.push_back({v[0], v[1], v[2]});
+    dc_portal portal{k.points.back(), {1, 0, 0}, 0};
+    if (v.size() == 7) portal.normal = {v[3], v[4], v[5]}, portal.radius = v[6], k.has_portals = true;
+    k.portals.push_back(portal);
+  }
+  return k;
+}
+
+KeyPoints load_points(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw HostError("cannot open '" + path + "'");
+  const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
+  return json ? load_json(in, path) : load_csv(in, path);
+}
+
+dc_trajectory_id smooth_points(const Context& ctx, const KeyPoints& k, const dc_trajectory_settings& s) {
+  dc_trajectory_id id{};
+  ctx.check(dc_trajectory_smooth(ctx.get(), k.points.data(), k.has_portals ? k.portals.data() : nullptr,
+                                 static_cast<int32_t>(k.points.size()), &s, &id),
+            "smoothing the key points");
+  return id;
+}
+
+dc_trajectory_info info_of(const Context& ctx, dc_trajectory_id id) {
+  dc_trajectory_info info{};
+  info.size = sizeof info;
+  ctx.check(dc_trajectory_get_info(ctx.get(), id, &info), "reading the trajectory");
+  return info;
+}
+
+const char* status_text(int32_t s) {
+  switch (s) {
+    case DC_SMOOTH_OPTIMAL: return "optimal";
+    case DC_SMOOTH_APPROXIMATE: return "approximate (best feasible iterate)";
+    case DC_SMOOTH_SOLVER_FAILED: return "solver failed (curve through the given points)";
+    default: return "not optimised";
+  }
+}
+
+void write_csv(const std::string& path, const std::vector<dc_trajectory_sample>& samples) {
+  std::ofstream out(path);
+  if (!out) throw HostError("cannot write '" + path + "'");
+  out << "t,x,y,z,vx,vy,vz,ax,ay,az,speed\n";
+  for (const auto& s : samples)
+    out << s.t << ',' << s.position.x << ',' << s.position.y << ',' << s.position.z << ',' << s.velocity.x << ','
+        << s.velocity.y << ',' << s.velocity.z << ',' << s.acceleration.x << ',' << s.acceleration.y << ','
+        << s.acceleration.z << ',' << std::hypot(s.velocity.x, s.velocity.y, s.velocity.z) << '\n';
+}
+
+// Top view: the given key points and portals (as their chord in the XY plane) in grey, the
+// optimised key points in blue, the curve coloured by speed.
+void write_svg(const std::string& path, const KeyPoints& k, const std::vector<dc_vec3>& optimised,
+               const std::vector<dc_trajectory_sample>& samples, double max_speed) {
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const auto& s : samples) x0 = std::min(x0, s.position.x), x1 = std::max(x1, s.position.x), y0 = std::min(y0, s.position.y), y1 = std::max(y1, s.position.y);
+  for (const auto& p : k.portals) {
+    x0 = std::min(x0, p.centre.x - p.radius), x1 = std::max(x1, p.centre.x + p.radius);
+    y0 = std::min(y0, p.centre.y - p.radius), y1 = std::max(y1, p.centre.y + p.radius);
+  }
+  const double margin = 0.5, scale = 800 / std::max({x1 - x0 + 2 * margin, y1 - y0 + 2 * margin, 1e-6});
+  const auto X = [&](double x) { return (x - x0 + margin) * scale; };
+  const auto Y = [&](double y) { return (y1 - y + margin) * scale; };
+  std::ofstream out(path);
+  if (!out) throw HostError("cannot write '" + path + "'");
+  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << X(x1) + margin * scale << "' height='" << Y(y0) + margin * scale
+      << "'>\n<rect width='100%' height='100%' fill='white'/>\n";
+  for (size_t i = 0; i < k.portals.size(); ++i) {
+    const auto& p = k.portals[i];
+    const double nx = p.normal.x, ny = p.normal.y, nn = std::hypot(nx, ny);
+    if (k.has_portals && p.radius > 0 && nn > 0 && i > 0 && i + 1 < k.portals.size()) {
+      const double dx = -ny / nn * p.radius, dy = nx / nn * p.radius;
+      out << "<line x1='" << X(p.centre.x - dx) << "' y1='" << Y(p.centre.y - dy) << "' x2='" << X(p.centre.x + dx)
+          << "' y2='" << Y(p.centre.y + dy) << "' stroke='#999' stroke-width='3'/>\n";
+    }
+    out << "<circle cx='" << X(k.points[i].x) << "' cy='" << Y(k.points[i].y) << "' r='3' fill='#999'/>\n";
+  }
+  for (size_t i = 1; i < samples.size(); ++i) {
+    const auto &a = samples[i - 1].position, &b = samples[i].position;
+    const auto& v = samples[i].velocity;
+    const double f = std::min(1.0, std::hypot(v.x, v.y, v.z) / max_speed);
+    out << "<line x1='" << X(a.x) << "' y1='" << Y(a.y) << "' x2='" << X(b.x) << "' y2='" << Y(b.y) << "' stroke='rgb("
+        << static_cast<int>(255 * f) << ",40," << static_cast<int>(255 * (1 - f)) << ")' stroke-width='2'/>\n";
+  }
+  for (const auto& p : optimised) out << "<circle cx='" << X(p.x) << "' cy='" << Y(p.y) << "' r='4' fill='#06c'/>\n";
+  out << "</svg>\n";
+}
+
+std::vector<dc_trajectory_sample> sample(const Context& ctx, dc_trajectory_id id, double duration) {
+  std::vector<dc_trajectory_sample> s(static_cast<size_t>(std::max(2.0, std::ceil(duration * 50) + 1)));
+  ctx.check(dc_trajectory_sample_uniform(ctx.get(), id, static_cast<int32_t>(s.size()), s.data()), "sampling");
+  return s;
+}
+
+std::vector<dc_vec3> key_points_of(const Context& ctx, dc_trajectory_id id) {
+  int32_t n = 0;
+  dc_trajectory_get_key_points(ctx.get(), id, nullptr, nullptr, 0, &n);  // DC_ERROR_CAPACITY: gives n
+  dc_last_error(ctx.get());
+  std::vector<dc_vec3> pts(static_cast<size_t>(n));
+  ctx.check(dc_trajectory_get_key_points(ctx.get(), id, pts.data(), nullptr, n, &n), "reading key points");
+  return pts;
+}
+
+void add_limits(CLI::App& app, dc_trajectory_settings& s) {
+  app.add_option("--max-speed", s.max_speed, "speed limit (m/s)");
+  app.add_option("--max-acceleration", s.max_acceleration, "acceleration limit (m/s^2)");
+  app.add_option("--nominal-speed", s.nominal_speed, "cruise speed for the time allocation (m/s)");
+}
+
+const Register smooth_reg{{"smooth", "Smooth key points into a C4 trajectory (Ipopt, portal-constrained jerk minimisation)",
+                           [](CLI::App& app) {
+                             struct Opts {
+                               std::string points, csv = "curve.csv", svg;
+                               dc_trajectory_settings s = dc_default_trajectory_settings();
+                               int interpolate_only = 0;
+                             };
+                             auto o = std::make_shared<Opts>();
+                             app.add_option("points", o->points, "key points, CSV or JSON")->required();
+                             app.add_option("-o,--output", o->csv, "CSV of the sampled curve (50 Hz)");
+                             app.add_option("--svg", o->svg, "top-view SVG plot");
+                             app.add_flag("--interpolate-only", o->interpolate_only, "do not move key points");
+                             add_limits(app, o->s);
+                             return [o] {
+                               Context ctx;
+                               const KeyPoints k = load_points(o->points);
+                               o->s.optimise = o->interpolate_only ? 0 : 1;
+                               const auto id = smooth_points(ctx, k, o->s);
+                               const auto info = info_of(ctx, id);
+                               const auto samples = sample(ctx, id, info.duration);
+                               write_csv(o->csv, samples);
+                               if (!o->svg.empty()) write_svg(o->svg, k, key_points_of(ctx, id), samples, o->s.max_speed);
+                               std::printf("%d segments, %s after %d iterations\n", info.segment_count,
+                                           status_text(info.status), info.iterations);
+                               std::printf("jerk integral %.4g -> %.4g (%.1f%% of the interpolating curve)\n",
+                                           info.jerk_interpolating, info.jerk_optimised,
+                                           info.jerk_interpolating > 0 ? 100 * info.jerk_optimised / info.jerk_interpolating : 100.0);
+                               std::printf("duration %.2f s, length %.2f m, peak speed %.2f m/s, peak acceleration %.2f m/s^2%s\n",
+                                           info.duration, info.length, info.peak_speed, info.peak_acceleration,
+                                           info.retimed ? " (re-timed to respect the limits)" : "");
+                               std::printf("wrote %s%s%s\n", o->csv.c_str(), o->svg.empty() ? "" : " and ", o->svg.c_str());
+                               return 0;
+                             };
+                           }}};
+
+struct FlightStats {
+  double mean = 0, max = 0, time = 0;
+};
+
+// Flies the simulated quadrotor with dc_controller_step, time-bound (the reference is the
+// curve at the current time) or time-free (a follower's goal at a constant requested speed).
+FlightStats fly(const Context& ctx, dc_trajectory_id id, const dronecine::sim::QuadrotorParams& params,
+                const dc_controller_settings& cs, double time_free_speed) {
+  const auto info = info_of(ctx, id);
+  dc_trajectory_sample start{};
+  ctx.check(dc_trajectory_evaluate(ctx.get(), id, 0, &start), "evaluating");
+  dronecine::sim::QuadrotorState init;
+  init.position = {start.position.x, start.position.y, start.position.z};
+  dronecine::sim::Quadrotor drone(params, init);
+  dc_follower_id follower{};
+  if (time_free_speed > 0) {
+    const auto fs = dc_default_follower_settings();
+    ctx.check(dc_follower_create(ctx.get(), id, &fs, &follower), "creating the follower");
+  }
+  FlightStats f;
+  int n = 0;
+  const double limit = time_free_speed > 0 ? 10 * info.duration + 60 : info.duration + 2;
+  for (double t = 0; t < limit; t += cs.period, ++n) {
+    const dc_drone_state m = drone.measured();
+    dc_reference ref{};
+    double error = 0;
+    if (time_free_speed > 0) {
+      dc_follow_goal g{};
+      ctx.check(dc_follower_step(ctx.get(), follower, cs.period, m.position, time_free_speed, DC_FOLLOW_SPEED, &g), "following");
+      ref = dc_reference{g.position, g.velocity, g.acceleration, {0, 0, 0}, 0, 0, 0};
+      const auto p = drone.state().position;
+      error = std::hypot(p.x() - g.position.x, p.y() - g.position.y, p.z() - g.position.z);
+      if (g.finished && error < 0.05) break;
+    } else {
+      dc_trajectory_sample s{};
+      ctx.check(dc_trajectory_evaluate(ctx.get(), id, t, &s), "evaluating");
+      ref = dc_reference{s.position, s.velocity, s.acceleration, s.jerk, 0, 0, 0};
+      const auto p = drone.state().position;
+      error = std::hypot(p.x() - s.position.x, p.y() - s.position.y, p.z() - s.position.z);
+    }
+    f.mean += error, f.max = std::max(f.max, error);
+    dc_command cmd{};
+    ctx.check(dc_controller_step(ctx.get(), &cs, &m, &ref, &cmd), "controlling");
+    drone.advance(cmd, cs.period);
+    f.time = t;
+  }
+  f.mean /= std::max(n, 1);
+  return f;
+}
+
+const Register follow_reg{{"follow", "Fly the simulated quadrotor along a smoothed trajectory with the LQR; report tracking error",
+                           [](CLI::App& app) {
+                             struct Opts {
+                               std::string points;
+                               dc_trajectory_settings s = dc_default_trajectory_settings();
+                               double gusts = 0.05, time_free = 0;
+                               uint64_t seed = 1;
+                             };
+                             auto o = std::make_shared<Opts>();
+                             app.add_option("points", o->points, "key points, CSV or JSON")->required();
+                             app.add_option("--gusts", o->gusts, "wind gust standard deviation (m/s^2)");
+                             app.add_option("--seed", o->seed, "gust random seed");
+                             app.add_option("--time-free", o->time_free, "follow time-free at this speed (m/s) instead of on time");
+                             add_limits(app, o->s);
+                             return [o] {
+                               Context ctx;
+                               const auto id = smooth_points(ctx, load_points(o->points), o->s);
+                               const auto cs = dc_default_controller_settings();
+                               auto params = dronecine::sim::params_from(cs);
+                               params.gust_stddev = o->gusts;
+                               params.seed = o->seed;
+                               const auto f = fly(ctx, id, params, cs, o->time_free);
+                               const auto info = info_of(ctx, id);
+                               std::printf("%s flight of %.1f s along %.1f m: tracking error mean %.3f m, max %.3f m\n",
+                                           o->time_free > 0 ? "time-free" : "time-bound", f.time, info.length, f.mean, f.max);
+                               return f.max < 0.4 ? 0 : 2;
+                             };
+                           }}};
+
+}  // namespace
+}  // namespace host
