@@ -36,7 +36,7 @@ struct SmoothSettings {
   TimeAllocation times;
   bool optimise = true;
   int max_iterations = 100;  // Ipopt iterations; the QCQP typically converges in 10-25
-  double tolerance = 1e-8;   // Ipopt's relative convergence tolerance (on the scaled problem)
+  double tolerance = 1e-6;   // Ipopt's relative convergence tolerance; the objective is scaled to O(1)
 };
 
 struct SmoothResult {
