@@ -611,7 +611,7 @@ typedef struct dc_trajectory_settings {
   double min_segment_time;  /* s, > 0; default 0.2 */
   int32_t optimise;         /* 1: move key points within portals (default); 0: interpolate only */
   int32_t max_iterations;   /* Ipopt iterations, 1..100000; default 100 */
-  double tolerance;         /* Ipopt relative tolerance, > 0; default 1e-8 */
+  double tolerance;         /* Ipopt relative tolerance on the O(1)-scaled objective, > 0; default 1e-6 */
 } dc_trajectory_settings;
 
 DC_API dc_trajectory_settings dc_default_trajectory_settings(void);
