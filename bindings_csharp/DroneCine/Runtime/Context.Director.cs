@@ -1,0 +1,196 @@
+// Drones, targets, requests, dc_step and its outputs; the framing library and multi-drone
+// coordination. Everything the library hands out by pointer is copied before returning.
+using System;
+using System.Runtime.InteropServices;
+
+namespace DroneCine
+{
+    public sealed partial class Context
+    {
+        static void RequireDrone(DroneId id, string name)
+        {
+            if (id.IsNone) throw new ArgumentException(name + " is the none drone id", name);
+        }
+
+        static void RequireTarget(TargetId id, string name)
+        {
+            if (id.IsNone) throw new ArgumentException(name + " is the none target id", name);
+        }
+
+        // Only the targets the request uses (TargetCount 1 or 2); other counts are the library's to refuse.
+        static void RequireViewTargets(ViewRequest v, string name)
+        {
+            if (v.TargetCount >= 1) RequireTarget(v.Target0, name + ".Target0");
+            if (v.TargetCount == 2) RequireTarget(v.Target1, name + ".Target1");
+        }
+
+        public DroneId AddDrone(DroneSettings settings, DroneState initial)
+        {
+            DroneId id;
+            Check(Native.dc_drone_add(Handle, ref settings, ref initial, out id));
+            return id;
+        }
+
+        public DroneId AddDrone(DroneState initial) { return AddDrone(DroneSettings.Default(), initial); }
+
+        public void RemoveDrone(DroneId id)
+        {
+            RequireDrone(id, "id");
+            Check(Native.dc_drone_remove(Handle, id));
+        }
+
+        /// <summary>position: the framed point (head), m; yaw: facing, rad (0 faces +Y).</summary>
+        public TargetId AddTarget(Vec3 position, double yaw)
+        {
+            TargetId id;
+            Check(Native.dc_target_add(Handle, position, yaw, out id));
+            return id;
+        }
+
+        public void RemoveTarget(TargetId id)
+        {
+            RequireTarget(id, "id");
+            Check(Native.dc_target_remove(Handle, id));
+        }
+
+        /// <summary>velocity: m/s, used to anticipate (may be zero).</summary>
+        public void SetTarget(TargetId id, Vec3 position, double yaw, Vec3 velocity)
+        {
+            RequireTarget(id, "id");
+            Check(Native.dc_target_set(Handle, id, position, yaw, velocity));
+        }
+
+        public void SetTarget(TargetId id, Vec3 position, double yaw) { SetTarget(id, position, yaw, new Vec3(0, 0, 0)); }
+
+        public void RequestFraming(DroneId drone, ViewRequest view)
+        {
+            RequireDrone(drone, "drone");
+            RequireViewTargets(view, "view");
+            Check(Native.dc_drone_request_framing(Handle, drone, ref view));
+        }
+
+        /// <summary>points: the 3D sketch (m, heights included), at least 2; framed: targets kept
+        /// framed along the way, or null (the camera looks ahead).</summary>
+        public void RequestSketch(DroneId drone, Vec3[] points, ViewRequest? framed)
+        {
+            RequireDrone(drone, "drone");
+            if (points == null) throw new ArgumentNullException("points");
+            if (framed.HasValue)
+            {
+                var v = framed.Value;
+                RequireViewTargets(v, "framed");
+                Check(Native.dc_drone_request_sketch(Handle, drone, points, points.Length, ref v));
+            }
+            else
+            {
+                Check(Native.dc_drone_request_sketch_unframed(Handle, drone, points, points.Length, IntPtr.Zero));
+            }
+        }
+
+        public void RequestHold(DroneId drone)
+        {
+            RequireDrone(drone, "drone");
+            Check(Native.dc_drone_request_hold(Handle, drone));
+        }
+
+        /// <summary>m/s along a sketched path, clamped by the library to [0, max_speed].</summary>
+        public void SetSpeedInput(DroneId drone, double speed)
+        {
+            RequireDrone(drone, "drone");
+            Check(Native.dc_drone_set_speed_input(Handle, drone, speed));
+        }
+
+        /// <summary>Advances the director by dt seconds (0 &lt; dt &lt;= 1, checked by the library)
+        /// with the tracked drones (null or empty: all keep their last state).</summary>
+        public void Step(double dt, TrackedDrone[] tracked)
+        {
+            int n = tracked == null ? 0 : tracked.Length;
+            for (int i = 0; i < n; ++i) RequireDrone(tracked[i].Id, "tracked[" + i + "].Id");
+            Check(Native.dc_step(Handle, dt, tracked, n));
+        }
+
+        /// <summary>The outputs of the last Step, one per drone, copied (they survive the next Step).</summary>
+        public DroneOutput[] StepResults()
+        {
+            IntPtr p;
+            int n;
+            Check(Native.dc_step_results(Handle, out p, out n));
+            return Native.CopyOut<DroneOutput>(p, n);
+        }
+
+        /// <summary>The last Step's output of one drone; UnknownId if the drone has none.</summary>
+        public DroneOutput StepResult(DroneId drone)
+        {
+            RequireDrone(drone, "drone");
+            foreach (var o in StepResults())
+                if (o.Id.Equals(drone)) return o;
+            throw new DroneCineException(Status.UnknownId,
+                "the last step has no output for " + drone + " (added after the step, or removed)");
+        }
+
+        /// <summary>The drone's planned polyline (portal centres, m), copied.</summary>
+        public Vec3[] GetPath(DroneId drone)
+        {
+            RequireDrone(drone, "drone");
+            IntPtr p;
+            int n;
+            Check(Native.dc_drone_get_path(Handle, drone, out p, out n));
+            return Native.CopyOut<Vec3>(p, n);
+        }
+
+        /// <summary>count &gt;= 2 positions along the drone's smoothed trajectory, uniform in time;
+        /// empty when it has none.</summary>
+        public Vec3[] SampleTrajectory(DroneId drone, int count)
+        {
+            RequireDrone(drone, "drone");
+            if (count < 2) throw new ArgumentOutOfRangeException("count", "count must be >= 2, got " + count);
+            var points = new Vec3[count];
+            int written;
+            Check(Native.dc_drone_sample_trajectory(Handle, drone, count, points, out written));
+            if (written == count) return points;
+            var some = new Vec3[Math.Max(0, Math.Min(written, count))];
+            Array.Copy(points, some, some.Length);
+            return some;
+        }
+
+        /// <summary>Makes drone the master; the previous master becomes a slave.</summary>
+        public void MakeMaster(DroneId drone)
+        {
+            RequireDrone(drone, "drone");
+            Check(Native.dc_drone_make_master(Handle, drone));
+        }
+
+        /// <summary>Loads a framing library (JSON, see samples/framings.json); the previous one
+        /// stays if the file is invalid.</summary>
+        public void LoadFramingLibrary(string path)
+        {
+            if (path == null) throw new ArgumentNullException("path");
+            Check(Native.dc_framing_library_load(Handle, Native.Utf8(path)));
+        }
+
+        public int FramingCount
+        {
+            get { int n; Check(Native.dc_framing_library_count(Handle, out n)); return n; }
+        }
+
+        public FramingInfo GetFraming(int index)
+        {
+            var info = new FramingInfo();
+            info.Size = Marshal.SizeOf(typeof(FramingInfo));
+            info.NameUtf8 = new byte[64];
+            Check(Native.dc_framing_library_get(Handle, index, ref info));
+            return info;
+        }
+
+        public CoordinationStats CoordinationStats
+        {
+            get
+            {
+                var s = new CoordinationStats();
+                s.Size = Marshal.SizeOf(typeof(CoordinationStats));
+                Check(Native.dc_coordination_get_stats(Handle, ref s));
+                return s;
+            }
+        }
+    }
+}
