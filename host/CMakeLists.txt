@@ -13,11 +13,17 @@ target_link_libraries(dronecine_sim ${_vis} Eigen3::Eigen nlohmann_json::nlohman
 
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # The host uses only the public C header (plus sim and hardware, which are host-side).
+# Everything but main.cpp is an object library, so tests/host can drive scenario runs the
+# way the CLI does (object files keep the self-registering subcommands).
 file(GLOB DC_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_executable(dronecine-host ${DC_HOST_SOURCES})
-target_include_directories(dronecine-host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+list(FILTER DC_HOST_SOURCES EXCLUDE REGEX "/src/main\\.cpp$")
+add_library(dronecine_hostlib OBJECT ${DC_HOST_SOURCES})
+target_include_directories(dronecine_hostlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(dronecine_hostlib PRIVATE ${DC_WARNINGS})
+target_link_libraries(dronecine_hostlib PUBLIC dronecine dronecine_sim dronecine_hardware nlohmann_json::nlohmann_json PkgConfig::STB)
+add_executable(dronecine-host ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 target_compile_options(dronecine-host PRIVATE ${DC_WARNINGS})
-target_link_libraries(dronecine-host PRIVATE dronecine dronecine_sim dronecine_hardware nlohmann_json::nlohmann_json PkgConfig::STB)
+target_link_libraries(dronecine-host PRIVATE dronecine_hostlib)
 set_target_properties(dronecine-host PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Deterministic sample-scene generator (samples/gen); its output is committed in samples/scenes.

@@ -24,6 +24,15 @@ std::vector<geometry::Vec2> framing_screen(const framing::Framing& f, const geom
 
 }  // namespace
 
+geometry::CameraModel widened(const geometry::CameraModel& cam, double margin) {
+  geometry::CameraModel w = cam;
+  const double fh = std::min(cam.fov_h + 2 * margin, geometry::kPi * 0.95);
+  const double fv = std::min(geometry::fov_v(cam) + 2 * margin, geometry::kPi * 0.95);
+  w.fov_h = fh;
+  w.aspect = std::tan(fh / 2) / std::tan(fv / 2);
+  return w;
+}
+
 CoordinationProblem::CoordinationProblem(const framing::FramingLibrary& library, std::vector<CoordDrone> drones,
                                          const std::array<TargetPose, 2>& targets, int target_count,
                                          const scene::Scene* scene, const PathCost& cost,
@@ -34,7 +43,7 @@ CoordinationProblem::CoordinationProblem(const framing::FramingLibrary& library,
     if (drones_[d].master) {
       if (master_ >= 0) fail(Status::InvalidArgument, "more than one master drone (", master_, " and ", d, ")");
       master_ = static_cast<int>(d);
-      master_frustum_ = geometry::make_frustum(drones_[d].model.camera, drones_[d].master_pose);
+      master_frustum_ = geometry::make_frustum(widened(drones_[d].model.camera, s_.master_view_margin), drones_[d].master_pose);
     }
   candidates_.resize(drones_.size());
   for (int d = 0; d < drone_count(); ++d) add_candidates(d, library, targets, target_count, scene, cost);
@@ -90,6 +99,16 @@ void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& l
     if (std::find(drone.excluded.begin(), drone.excluded.end(), c.framing) != drone.excluded.end()) c.collides = true;
     candidates_[d].push_back(c);
   }
+  // Standing by: hover where it is, looking at the targets.
+  Candidate standby;
+  standby.destination = drone.position;
+  standby.pose.position = drone.position;
+  const Vec3 look = mid - drone.position;
+  standby.pose.yaw = std::atan2(-look.x(), look.y());
+  standby.frustum = geometry::make_frustum(drone.model.camera, standby.pose);
+  standby.view_dir = look.norm() > 0 ? Vec3(look.normalized()) : Vec3(Vec3::UnitY());
+  if (master_ >= 0) standby.in_master_view = master_frustum_.contains(drone.position) ? Visibility::Full : Visibility::NotVisible;
+  candidates_[d].push_back(standby);
 }
 
 int CoordinationProblem::candidate_of_framing(int d, int framing) const {
@@ -122,7 +141,8 @@ std::vector<Conflict> CoordinationProblem::pair_conflicts(int a, int ca, int b, 
     if (A.frustum.contains(B.destination)) out.push_back({ConflictKind::Visibility, false, a, b});
     if (B.frustum.contains(A.destination)) out.push_back({ConflictKind::Visibility, false, b, a});
   }
-  if (std::acos(std::clamp(A.view_dir.dot(B.view_dir), -1.0, 1.0)) < s_.min_view_angle)
+  const bool standing_by = (!a_master && A.framing < 0) || (!b_master && B.framing < 0);
+  if (!standing_by && std::acos(std::clamp(A.view_dir.dot(B.view_dir), -1.0, 1.0)) < s_.min_view_angle)
     out.push_back({ConflictKind::Angle, false, a, b});
   return out;
 }
@@ -135,7 +155,8 @@ double CoordinationProblem::pair_conflict(int a, int ca, int b, int cb) const {
 
 double CoordinationProblem::unary_conflict(int a, int ca) const {
   const Candidate& c = candidates_[a][ca];
-  return !c.valid || c.collides ? s_.hard_weight : 0.0;
+  if (!c.valid || c.collides) return s_.hard_weight;
+  return !drones_[a].master && c.framing < 0 ? s_.standby_penalty : 0.0;
 }
 
 double CoordinationProblem::cost(int a, int ca) const { return candidates_[a][ca].cost / s_.cost_scale; }
@@ -144,7 +165,7 @@ std::vector<Conflict> CoordinationProblem::conflicts(const std::vector<int>& ass
   std::vector<Conflict> out;
   for (int a = 0; a < drone_count(); ++a) {
     if (assignment[a] < 0) continue;
-    if (unary_conflict(a, assignment[a]) > 0) out.push_back({ConflictKind::Collision, true, a, -1});
+    if (unary_conflict(a, assignment[a]) >= s_.hard_weight) out.push_back({ConflictKind::Collision, true, a, -1});
     for (int b = a + 1; b < drone_count(); ++b) {
       if (assignment[b] < 0) continue;
       auto p = pair_conflicts(a, assignment[a], b, assignment[b]);

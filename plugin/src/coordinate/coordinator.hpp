@@ -24,6 +24,12 @@ struct CoordinationSettings {
   double min_drone_distance = 1.5;
   // Two views whose directions to the targets differ by less than this look alike: soft.
   double min_view_angle = 20.0 * geometry::kPi / 180;
+  // Slaves keep out of a frustum this much wider than the master's on every side (radians),
+  // so the master's own small motions do not bring a waiting slave into the shot.
+  double master_view_margin = 12.0 * geometry::kPi / 180;
+  // A slave may also stand by where it is, framing nothing: worth this many soft conflicts,
+  // so it is chosen only when every framing would break a hard constraint.
+  double standby_penalty = 3.0;
   double hard_weight = 1000;  // one hard conflict outweighs any number of soft ones in practice
   double soft_weight = 1;
   // Path costs are divided by this before entering min-conflict (metres): 10 m of detour
@@ -48,7 +54,7 @@ using PathCost = std::function<double(int drone, const Vec3& from, const Vec3& t
 
 // One candidate of one drone, precomputed once per (re)assignment.
 struct Candidate {
-  int framing = -1;  // library index; -1 for the master's own pose
+  int framing = -1;  // library index; -1: the master's own pose, or a slave standing by
   Vec3 destination = Vec3::Zero();
   geometry::DroneConfig pose;  // feasible orientation at the destination
   geometry::Frustum frustum;
@@ -58,6 +64,9 @@ struct Candidate {
   bool collides = false;    // destination inside scene geometry or outside the bounds
   double cost = 0;          // path cost, metres
 };
+
+// The master's camera widened by `margin` radians on every side (horizontal and vertical).
+geometry::CameraModel widened(const geometry::CameraModel& cam, double margin);
 
 enum class ConflictKind : int { Collision = 0, Visibility = 1, Angle = 2 };
 struct Conflict {

@@ -211,25 +211,44 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
     Drone& d = drones_.get(t.id);
     d.state = t.state;
   }
-  if (world.map && world.tags && world.scene) {
-    world.tags->set_regions({});
-    world.tags->update(*world.map, world.scene->obstacles());
-  }
+  const bool tagged = world.map && world.tags && world.scene;
+  // Every drone plans around the others (a box of both radii plus a margin about each), and
+  // slaves also around the master's shot (section 7.3, figure 10).
+  const auto plan_regions = [&](Id self, bool slave) {
+    std::vector<roadmap::ConvexRegion> regions;
+    if (slave)
+      if (auto f = master_frustum_region()) regions.push_back(*f);
+    const Drone& me = drones_.get(self);
+    drones_.for_each([&](Id other, const Drone& o) {
+      if (other == self) return;
+      const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
+      roadmap::ConvexRegion box;
+      for (int axis = 0; axis < 3; ++axis) {
+        Vec3 n = Vec3::Zero();
+        n[axis] = 1;
+        box.planes.push_back({n, o.state.position[axis] + h});
+        box.planes.push_back({-n, -(o.state.position[axis] - h)});
+      }
+      regions.push_back(box);
+    });
+    if (tagged) {
+      world.tags->set_regions(std::move(regions));
+      world.tags->update(*world.map, world.scene->obstacles());
+    }
+  };
   // The master first: the slaves plan around where it films from.
-  drones_.for_each([&](Id, Drone& d) {
-    if (d.spec.role == Role::Master) update_drone(world, d, dt);
+  drones_.for_each([&](Id id, Drone& d) {
+    if (d.spec.role != Role::Master) return;
+    plan_regions(id, false);
+    update_drone(world, d, dt);
   });
   coordinate_slaves(world);
-  const auto frustum = master_frustum_region();
-  if (frustum && world.map && world.tags && world.scene) {
-    // Slaves never plan through the master's shot (section 7.3, figure 10).
-    world.tags->set_regions({*frustum});
-    world.tags->update(*world.map, world.scene->obstacles());
-  }
-  drones_.for_each([&](Id, Drone& d) {
-    if (d.spec.role != Role::Master) update_drone(world, d, dt);
+  drones_.for_each([&](Id id, Drone& d) {
+    if (d.spec.role == Role::Master) return;
+    plan_regions(id, true);
+    update_drone(world, d, dt);
   });
-  if (frustum && world.map && world.tags && world.scene) {
+  if (tagged) {
     world.tags->set_regions({});
     world.tags->update(*world.map, world.scene->obstacles());
   }
@@ -249,7 +268,7 @@ void Director::update_drone(const World& w, Drone& d, double dt) {
     if (goal_moved) d.needs_plan = true;
   }
   if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
-      !d.needs_plan && d.since_plan >= settings_.min_replan_interval) {
+      !d.needs_plan && d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until)) {
     // Only the part still ahead matters: a moving obstacle behind the drone is no reason to replan.
     const auto validity = plan::check_path(plan::PlanInputs{*w.map, *w.tags, *w.scene}, d.path);
     if (!validity.valid) {

@@ -34,6 +34,12 @@ struct DirectorSettings {
   double end_capture = 0.3;
   // A slave framing whose plan failed is not assigned again for this long (seconds).
   double exclusion_time = 3.0;
+  // Planned paths keep this much air between drones beyond their two radii (metres): the
+  // downwash of a quadrotor reaches about a rotor span below and beside it.
+  double drone_clearance = 0.5;
+  // A path planned without the regions around its start or goal is not re-checked against
+  // them for this long (seconds): long enough to fly out instead of replanning from rest.
+  double fallback_grace = 2.0;
 };
 
 // What a step reads besides the drones: the static scene with its obstacles, and the

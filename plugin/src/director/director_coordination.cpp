@@ -13,7 +13,7 @@ std::optional<roadmap::ConvexRegion> Director::master_frustum_region() const {
   q.position = d.state.position;
   q.yaw = d.state.yaw;
   q.tilt = d.state.tilt;
-  geometry::CameraModel cam = d.spec.model.camera;
+  geometry::CameraModel cam = coordinate::widened(d.spec.model.camera, coord_settings_.master_view_margin);
   // The shot matters as far as the scene goes; beyond, tagging would only block the map.
   cam.far_clip = std::min(cam.far_clip, 40.0);
   const auto f = geometry::make_frustum(cam, q);
@@ -86,6 +86,18 @@ void Director::coordinate_slaves(const World& w) {
     const coordinate::Candidate& cand = problem.candidate(static_cast<int>(i), assignment[i]);
     const bool changed = d.out.framing != cand.framing;
     d.out.framing = cand.framing;
+    if (cand.framing < 0) {
+      // Standing by: every framing would put it in the shot or in someone's way.
+      if (changed || d.mode != Mode::Idle) {
+        d.mode = Mode::Idle;
+        d.hold = d.state.position;
+        d.assigned_viewpoint.reset();
+        d.follower.reset();
+        d.curve.reset();
+        d.path = {};
+      }
+      continue;
+    }
     const framing::Framing& f = library_->framings[cand.framing];
     d.view.target_count = f.target_count;
     d.view.targets[0] = master.view.targets[f.target_count == 1 ? f.subject : 0];

@@ -66,6 +66,7 @@ void Director::plan(const World& w, Drone& d) {
   motion.max_speed = d.spec.limits.max_speed;
   motion.max_acceleration = d.spec.limits.max_acceleration;
   plan::Path path;
+  d.skip_check_until = 0;
   const bool have_map = w.map && w.tags && w.scene;
   if (d.mode == Mode::Framing) {
     const Vec3 goal = d.out.viewpoint;
@@ -84,14 +85,25 @@ void Director::plan(const World& w, Drone& d) {
       const bool failed = path.status == plan::PlanStatus::NoPath || path.status == plan::PlanStatus::InvalidStart ||
                           path.status == plan::PlanStatus::InvalidGoal;
       if (failed && !w.tags->regions().empty()) {
-        // A slave that starts inside the master's frustum, or whose destination's sphere
-        // touches it, still has to get there: plan once without the frustum region.
+        // A drone that starts inside a region (the master's frustum, another drone's box),
+        // or whose goal touches one, still has to move: plan again without exactly those
+        // regions, and give the path time to leave them before re-checking it.
         const auto regions = w.tags->regions();
-        w.tags->set_regions({});
+        std::vector<roadmap::ConvexRegion> kept;
+        const auto inside = [](const roadmap::ConvexRegion& r, const Vec3& p, double margin) {
+          for (const auto& pl : r.planes)
+            if (pl.normal.dot(p) > pl.offset + margin) return false;
+          return true;
+        };
+        const double margin = 2 * d.spec.radius + 0.5;
+        for (const auto& r : regions)
+          if (!inside(r, start, margin) && !inside(r, goal, margin)) kept.push_back(r);
+        w.tags->set_regions(kept);
         w.tags->update(*w.map, w.scene->obstacles());
         path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
         w.tags->set_regions(regions);
         w.tags->update(*w.map, w.scene->obstacles());
+        d.skip_check_until = settings_.fallback_grace;
       }
     } else {
       path = straight_line(w, start, goal, d.spec.radius);

@@ -88,6 +88,7 @@ struct Drone {
   std::unique_ptr<trajectory::TimeFreeFollower> follower;
   Vec3 planned_viewpoint = Vec3::Zero();
   double since_plan = 1e9;  // seconds since the last plan
+  double skip_check_until = 0;  // seconds after a plan during which its validity is not re-checked
   bool needs_plan = false;
   DroneOutput out;
   std::shared_ptr<const control::TrackingController> controller;
