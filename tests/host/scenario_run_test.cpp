@@ -93,7 +93,7 @@ TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterminist
 TEST(ScenarioRun, ReplansAroundAnObstacleThatMovesOntoThePath) {
   Scenario sc = sample("default.json", "obstacle");
   auto& doc = sc.doc;
-  doc["duration"] = 9.0;
+  doc["duration"] = 16.0;
   doc["targets"] = nlohmann::json::parse(R"([
     {"name": "A", "waypoints": [{"p": [6.0, 10.0, 1.6], "t": 0}]},
     {"name": "B", "waypoints": [{"p": [8.0, 10.0, 1.6], "t": 0}]}])");
