@@ -2,7 +2,7 @@
 //                  [--tracker udp://[HOST:]PORT | replay:FILE.csv|FILE.bvh] [-o OUTDIR]
 // Flies real AR.Drone 2.0s (or loopback emulators) through connect -> trim -> take off ->
 // fly -> land under the safety supervisor, and records telemetry.csv + fly_report.json.
-// The director's commands come from director_step_hook() below.
+// The director's commands come from director_step() below: the same loop as `run`.
 #include <poll.h>
 #include <unistd.h>
 
@@ -20,6 +20,7 @@
 #include "dronecine_hw/clock.hpp"
 #include "dronecine_hw/emulator_tracker.hpp"
 #include "dronecine_hw/flight_sequencer.hpp"
+#include "run_loop.hpp"
 #include "scenario.hpp"
 
 namespace host {
@@ -44,20 +45,39 @@ struct Fleet {
   std::vector<std::string> names;  // "192.168.1.1" or "emulator 127.0.0.1:port"
 };
 
-// ---- the director hook -------------------------------------------------------------------
-// THE LEAD PLUGS THE DIRECTOR LOOP IN HERE: called every tick of the Flying phase with the
-// seconds since Flying began, each drone's latency-compensated tracked pose and link
-// telemetry, and the target tracker (may be null). Return one motion per drone (roll, pitch,
-// gaz, yaw as fractions in [-1, 1], AR.Drone SDK signs; nullopt = hover). Whatever it
-// returns passes the safety supervisor (geofence, tracking staleness, link loss, panic)
-// before it reaches a drone. Until dc_step drives it, every drone holds a hover.
-std::vector<std::optional<hw::Motion>> director_step_hook(const Scenario& scenario, double t,
-                                                          const std::vector<hw::DroneView>& drones,
-                                                          const hw::TrackerSource* targets) {
-  (void)scenario;
-  (void)t;
-  (void)targets;
-  return std::vector<std::optional<hw::Motion>>(drones.size());
+// ---- the director ------------------------------------------------------------------------
+// The same director loop as `run` (ScenarioRun over dc_step), with the drones external: each
+// tick of the Flying phase the tracked, latency-compensated poses go in and the commands come
+// out. dc_command already carries AT*PCMD's signs, so it is forwarded as is; whatever comes
+// back passes the safety supervisor (geofence, tracking staleness, link loss, panic) before
+// it reaches a drone. A drone the tracker lost this tick is left to hover.
+std::vector<std::optional<hw::Motion>> director_step(ScenarioRun& run, double t, double dt,
+                                                     const std::vector<hw::DroneView>& drones) {
+  std::vector<std::optional<dc_drone_state>> states(run.drones().size());
+  for (const auto& v : drones) {
+    if (v.index < 0 || v.index >= static_cast<int>(states.size()) || !v.pose) continue;
+    dc_drone_state st{};
+    st.position = {v.pose->position.x(), v.pose->position.y(), v.pose->position.z()};
+    st.velocity = {v.pose->velocity.x(), v.pose->velocity.y(), v.pose->velocity.z()};
+    // Yaw from the tracked body's forward axis (+Y of the body is the camera's view).
+    const Eigen::Vector3d fwd = v.pose->orientation * Eigen::Vector3d::UnitY();
+    st.yaw = std::atan2(-fwd.x(), fwd.y());
+    // Attitude from the drone's own navdata (the LQR's tilt state); same signs as dc_drone_state.
+    if (v.link && v.link->telemetry().valid) {
+      st.roll = v.link->telemetry().roll;
+      st.pitch = v.link->telemetry().pitch;
+    }
+    states[v.index] = st;
+  }
+  const auto commands = run.step_external(t, dt, states);
+  std::vector<std::optional<hw::Motion>> out(drones.size());
+  for (size_t k = 0; k < drones.size(); ++k) {
+    const int i = drones[k].index;
+    if (i < 0 || i >= static_cast<int>(commands.size()) || !commands[i]) continue;
+    const dc_command& c = *commands[i];
+    out[k] = hw::Motion{c.roll, c.pitch, c.vertical_speed, c.yaw_rate};
+  }
+  return out;
 }
 // ------------------------------------------------------------------------------------------
 
@@ -269,7 +289,7 @@ int fly(const FlyOptions& o) {
     throw HostError("--duration must be > 0 and --rate in [20, 500] Hz (AT commands every 30 ms or less)");
   const Scenario sc = load_scenario(o.scenario);
   Context ctx;
-  load_scenario_scene(ctx, sc);
+  ScenarioRun run(ctx, sc, false, /*simulate=*/false);
   hw::SafetyConfig fence = fence_from_scene(ctx);
   std::filesystem::create_directories(o.out);
 
@@ -281,7 +301,12 @@ int fly(const FlyOptions& o) {
   std::vector<hw::ArDroneLink*> links;
   for (auto& l : f.links) links.push_back(l.get());
   hw::FlightSequencer seq(links, safety, *f.drone_tracker, cfg);
-  seq.set_director([&](double t, const std::vector<hw::DroneView>& d) { return director_step_hook(sc, t, d, f.targets); });
+  double last_t = 0;
+  seq.set_director([&](double t, const std::vector<hw::DroneView>& d) {
+    const double dt = std::max(1e-3, t - last_t);
+    last_t = t;
+    return director_step(run, t, dt, d);
+  });
   Telemetry tel((std::filesystem::path(o.out) / "telemetry.csv").string());
 
   std::signal(SIGINT, on_sigint);

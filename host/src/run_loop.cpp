@@ -53,7 +53,8 @@ int find_target(const std::vector<RunTarget>& targets, const std::string& name) 
   return -1;
 }
 
-ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet) : ctx_(ctx), sc_(sc) {
+ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, bool simulate)
+    : ctx_(ctx), sc_(sc), simulate_(simulate) {
   const auto& d = sc.doc;
   dt_ = num(d, "dt", 1.0 / 30, "scenario");
   duration_ = num(d, "duration", 20.0, "scenario");
@@ -177,8 +178,10 @@ void ScenarioRun::load_drones() {
     params.seed = sc_.doc.value("seed", 1) + drones_.size();
     params.gust_stddev = sc_.doc.value("wind_gusts", 0.0);
     d.quad = std::make_unique<sim::Quadrotor>(params, q0);
-    const dc_drone_state st = d.quad->measured();
-    ctx_.check(dc_drone_add(ctx_.get(), &s, &st, &d.id), "adding " + where);
+    d.state = d.quad->measured();
+    d.gimbal_tilt = q0.gimbal_tilt;
+    if (!simulate_) d.quad.reset();  // external drones are measured, not integrated
+    ctx_.check(dc_drone_add(ctx_.get(), &s, &d.state, &d.id), "adding " + where);
     d.settings = s;
     drones_.push_back(std::move(d));
   }
@@ -249,7 +252,7 @@ void ScenarioRun::move_world(double t) {
   for (auto& [id, o] : obstacles_) ctx_.check(dc_obstacle_move(ctx_.get(), id, o.centre(t), o.shape.yaw), "moving an obstacle");
 }
 
-void ScenarioRun::tick() {
+std::vector<dc_drone_output> ScenarioRun::director_step(double dt) {
   move_world(t_);
   for (auto& e : timeline_)
     if (!e.done && e.t <= t_ + 1e-9) {
@@ -257,30 +260,59 @@ void ScenarioRun::tick() {
       fire(e.what);
     }
   std::vector<dc_tracked_drone> tracked;
-  for (const auto& d : drones_) tracked.push_back({d.id, d.quad->measured(), d.quad->state().gimbal_tilt});
-  ctx_.check(dc_step(ctx_.get(), dt_, tracked.data(), static_cast<int32_t>(tracked.size())), "dc_step");
+  for (const auto& d : drones_)
+    if (d.tracked) tracked.push_back({d.id, d.state, d.gimbal_tilt});
+  ctx_.check(dc_step(ctx_.get(), dt, tracked.data(), static_cast<int32_t>(tracked.size())), "dc_step");
   const dc_drone_output* out = nullptr;
   int32_t n = 0;
   ctx_.check(dc_step_results(ctx_.get(), &out, &n), "dc_step_results");
-  std::vector<dc_drone_output> results(out, out + n);  // copied: record() makes further calls
+  return std::vector<dc_drone_output>(out, out + n);  // copied: record() makes further calls
+}
+
+void ScenarioRun::tick() {
+  if (!simulate_) throw HostError("tick() is for simulated drones; external drones use step_external()");
+  const auto results = director_step(dt_);
   for (const auto& o : results)
     for (size_t i = 0; i < drones_.size(); ++i)
       if (drones_[i].id.index == o.id.index && drones_[i].id.generation == o.id.generation) {
         record(static_cast<int>(i), o);
-        drones_[i].quad->advance(o.command, dt_);
-        const auto& s = drones_[i].quad->state();
+        auto& d = drones_[i];
+        d.quad->advance(o.command, dt_);
+        d.state = d.quad->measured();
+        d.gimbal_tilt = d.quad->state().gimbal_tilt;
+        const auto& s = d.quad->state();
         hash_bytes(hash_, s.position.data(), 3 * sizeof(double));
         hash_bytes(hash_, &s.yaw, sizeof s.yaw);
       }
   t_ += dt_;
 }
 
+std::vector<std::optional<dc_command>> ScenarioRun::step_external(double t, double dt,
+                                                                  const std::vector<std::optional<dc_drone_state>>& states) {
+  if (simulate_) throw HostError("step_external() is for external drones");
+  if (!(dt > 0)) throw HostError("step_external needs dt > 0");
+  t_ = t;
+  for (size_t i = 0; i < drones_.size(); ++i) {
+    drones_[i].tracked = i < states.size() && states[i].has_value();
+    if (drones_[i].tracked) drones_[i].state = *states[i];
+  }
+  const auto results = director_step(std::min(dt, 1.0));
+  std::vector<std::optional<dc_command>> commands(drones_.size());
+  for (const auto& o : results)
+    for (size_t i = 0; i < drones_.size(); ++i)
+      if (drones_[i].id.index == o.id.index && drones_[i].id.generation == o.id.generation) {
+        record(static_cast<int>(i), o);
+        if (drones_[i].tracked) commands[i] = o.command;  // untracked: the link hovers it
+      }
+  return commands;
+}
+
 void ScenarioRun::record(int i, const dc_drone_output& out) {
   RunDrone& d = drones_[i];
   Sample s;
   s.t = t_;
-  s.state = d.quad->measured();
-  s.gimbal_tilt = d.quad->state().gimbal_tilt;
+  s.state = d.state;
+  s.gimbal_tilt = d.gimbal_tilt;
   s.out = out;
   if (out.replanned) {
     const dc_vec3* pts = nullptr;
@@ -335,11 +367,10 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
 ShotCamera ScenarioRun::camera_of(int i, int width, int height) const {
   const RunDrone& d = drones_[i];
   ShotCamera cam;
-  const auto& s = d.quad->state();
-  cam.position = {s.position.x(), s.position.y(), s.position.z()};
+  cam.position = d.state.position;
   // The rendered camera is gimbal-stabilised: body roll and pitch are not shown.
-  cam.yaw = s.yaw;
-  cam.tilt = s.gimbal_tilt;
+  cam.yaw = d.state.yaw;
+  cam.tilt = d.gimbal_tilt;
   cam.fov_deg = d.settings.fov_h / kDeg;
   cam.width = width;
   cam.height = height;
@@ -361,7 +392,7 @@ std::vector<Prop> ScenarioRun::props_for(int i) const {
     if (static_cast<int>(k) == i) continue;
     Prop p;
     p.kind = Prop::Drone;
-    p.head = v3(drones_[k].quad->state().position);
+    p.head = drones_[k].state.position;
     p.colour = {30, 30, 30};
     props.push_back(p);
   }

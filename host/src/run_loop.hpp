@@ -4,6 +4,7 @@
 // and the commands come back out to the drones (the simulator here; `fly` sends them to
 // real AR.Drones). Everything is recorded for the outputs.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,10 @@ struct RunDrone {
   std::string name;
   dc_drone_id id{};
   dc_drone_settings settings{};
-  std::unique_ptr<sim::Quadrotor> quad;
+  std::unique_ptr<sim::Quadrotor> quad;       // simulated drones only
+  dc_drone_state state{};                     // the latest measured state (simulator or tracker)
+  double gimbal_tilt = 0;
+  bool tracked = true;                        // external drones: a pose arrived this tick
   std::vector<Sample> samples;
   std::vector<std::vector<dc_vec3>> paths;    // every planned polyline
   std::vector<std::vector<dc_vec3>> curves;   // every smoothed trajectory (sampled)
@@ -62,9 +66,14 @@ struct ShotRequest {
 
 class ScenarioRun {
  public:
-  ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet);
-  // Advances one tick of dt seconds.
+  // simulate: the drones are the simulator's quadrotors; otherwise they are external (real
+  // or emulated AR.Drones) and step_external() supplies their states.
+  ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, bool simulate = true);
+  // Advances one tick of dt seconds (simulated drones).
   void tick();
+  // External drones: their tracked states (nullopt: not tracked this tick) in, commands out
+  // (nullopt: hover), for a tick of dt seconds ending at scenario time t.
+  std::vector<std::optional<dc_command>> step_external(double t, double dt, const std::vector<std::optional<dc_drone_state>>& states);
   bool finished() const { return t_ >= duration_ - 1e-9; }
   double time() const { return t_; }
   double dt() const { return dt_; }
@@ -90,6 +99,8 @@ class ScenarioRun {
   dc_view_request view_from(const nlohmann::json& j, RunDrone& d);
   void record(int i, const dc_drone_output& out);
   void move_world(double t);
+  std::vector<dc_drone_output> director_step(double dt);
+  bool simulate_ = true;
 
   const Context& ctx_;
   const Scenario& sc_;
