@@ -119,7 +119,10 @@ int CoordinationProblem::candidate_of_framing(int d, int framing) const {
 
 std::vector<int> CoordinationProblem::current_assignment() const {
   std::vector<int> a(drones_.size(), -1);
-  for (int d = 0; d < drone_count(); ++d) a[d] = drones_[d].master ? 0 : candidate_of_framing(d, drones_[d].framing);
+  for (int d = 0; d < drone_count(); ++d) {
+    const CoordDrone& cd = drones_[d];
+    a[d] = cd.master ? 0 : (cd.framing < 0 && !cd.standing_by) ? -1 : candidate_of_framing(d, cd.framing);
+  }
   return a;
 }
 

@@ -46,6 +46,7 @@ struct CoordDrone {
   geometry::DroneConfig master_pose;  // master only: its current configuration (frustum)
   int framing = -1;                   // slaves: assigned library index, -1 none
   std::vector<int> excluded;          // slaves: framings known unreachable (treated as hard)
+  bool standing_by = false;           // slaves: assigned to stand by (framing -1); false + -1: unassigned
 };
 
 // Cost of flying from a drone's position to a destination: the roadmap path length in the

@@ -40,6 +40,9 @@ struct DirectorSettings {
   // A path planned without the regions around its start or goal is not re-checked against
   // them for this long (seconds): long enough to fly out instead of replanning from rest.
   double fallback_grace = 2.0;
+  // Coordination is redone when a target, the master (metres, radians) or the set of drones
+  // changed by more than this since the last assignment; below it the assignment stands.
+  double coordination_tolerance = 0.02;
 };
 
 // What a step reads besides the drones: the static scene with its obstacles, and the
@@ -119,6 +122,7 @@ class Director {
   std::optional<framing::FramingLibrary> library_;
   coordinate::CoordinationSettings coord_settings_;
   CoordinationStats coord_stats_;
+  std::vector<double> coord_key_;  // what the last coordination was computed from
 };
 
 }  // namespace dronecine::director

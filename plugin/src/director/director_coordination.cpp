@@ -43,11 +43,36 @@ void Director::coordinate_slaves(const World& w) {
     c.master_pose.tilt = d.state.tilt;
     c.framing = d.out.framing;
     for (const auto& [f, left] : d.excluded_framings) c.excluded.push_back(f);
+    c.standing_by = d.standing_by;
     ids.push_back(id);
     cds.push_back(c);
   });
   if (cds.size() < 2) return;
   coord_stats_.active = true;
+  // Nothing that the assignment depends on moved (targets, master pose, drone set, slave
+  // states): keep it and spare the rebuild of every framing instance.
+  std::vector<double> key;
+  for (size_t i = 0; i < cds.size(); ++i) {
+    const Drone& d = drones_.get(ids[i]);
+    key.insert(key.end(), {static_cast<double>(ids[i].index), static_cast<double>(d.out.framing),
+                           d.standing_by ? 1.0 : 0.0, static_cast<double>(d.excluded_framings.size()), cds[i].master ? 1.0 : 0.0});
+    if (cds[i].master) key.insert(key.end(), {d.state.position.x(), d.state.position.y(), d.state.position.z(), d.state.yaw, d.state.tilt});
+  }
+  for (int i = 0; i < master.view.target_count; ++i) {
+    const Vec3& p = targets_.get(master.view.targets[i]).position;
+    key.insert(key.end(), {p.x(), p.y(), p.z()});
+  }
+  const auto same = [&] {
+    if (key.size() != coord_key_.size()) return false;
+    for (size_t i = 0; i < key.size(); ++i)
+      if (std::abs(key[i] - coord_key_[i]) > settings_.coordination_tolerance) return false;
+    return true;
+  };
+  if (same()) {
+    coord_stats_.last_ms = 0;
+    return;
+  }
+  coord_key_ = key;
   std::array<coordinate::TargetPose, 2> targets;
   const int count = master.view.target_count;
   for (int i = 0; i < count; ++i) {
@@ -84,8 +109,9 @@ void Director::coordinate_slaves(const World& w) {
     d.out.soft_conflicts = soft[i];
     if (cds[i].master) continue;
     const coordinate::Candidate& cand = problem.candidate(static_cast<int>(i), assignment[i]);
-    const bool changed = d.out.framing != cand.framing;
+    const bool changed = d.out.framing != cand.framing || d.standing_by != (cand.framing < 0);
     d.out.framing = cand.framing;
+    d.standing_by = cand.framing < 0;
     if (cand.framing < 0) {
       // Standing by: every framing would put it in the shot or in someone's way.
       if (changed || d.mode != Mode::Idle) {

@@ -98,6 +98,7 @@ struct Drone {
   std::optional<Vec3> assigned_viewpoint;
   // Slaves: framings whose plan failed, with the seconds before they may be tried again.
   std::map<int, double> excluded_framings;
+  bool standing_by = false;  // slaves: the coordinator told it to wait out of everyone's way
 };
 
 }  // namespace dronecine::director
