@@ -100,10 +100,10 @@ class ScenarioRun {
   void record(int i, const dc_drone_output& out);
   void move_world(double t);
   std::vector<dc_drone_output> director_step(double dt);
-  bool simulate_ = true;
 
   const Context& ctx_;
   const Scenario& sc_;
+  bool simulate_ = true;
   double t_ = 0, dt_ = 1.0 / 30, duration_ = 20;
   double floor_z_ = 0;
   std::vector<RunDrone> drones_;

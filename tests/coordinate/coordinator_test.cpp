@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "coordinate/coordinator.hpp"
 #include "orientation/feasible_orientation.hpp"
@@ -73,6 +74,30 @@ TEST(FramingInstance, ClassifiesFullPartialAndNone) {
   ASSERT_TRUE(u);
   EXPECT_FALSE(f.contains(inst.at(*u)));
   EXPECT_FALSE(largest_free_part(inst, frustum_at(far, c, 1.5)).has_value()) << "all of it is seen";
+}
+
+TEST(FramingInstance, QuickClassificationAgreesWithTheFullDichotomy) {
+  const auto lib = library();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, quick_answers = 0;
+  for (const auto& f : lib.framings) {
+    const FramingInstance inst(f, actors(), 1.0);
+    for (int k = 0; k < 40; ++k) {
+      const Vec3 eye(14 * u(rng), 12 * u(rng), 0.5 + 3 * u(rng));
+      const Vec3 at(4 + 6 * u(rng), 3 + 6 * u(rng), 0.5 + 2 * u(rng));
+      const auto fr = frustum_at(eye, at, 0.4 + 1.4 * u(rng));
+      const auto quick = classify(inst, fr, 1e-3, true);
+      const auto full = classify(inst, fr, 1e-3, false);
+      ++compared;
+      quick_answers += quick.inside_fraction == 0.0 || quick.inside_fraction == 1.0;
+      if (quick.visibility == Visibility::Partial) EXPECT_NEAR(quick.inside_fraction, full.inside_fraction, 1e-12);
+      // The quick test may only say Full or NotVisible when the dichotomy agrees.
+      if (quick.visibility != Visibility::Partial) EXPECT_EQ(quick.visibility, full.visibility) << f.name;
+    }
+  }
+  EXPECT_GT(compared, 600);
+  EXPECT_GT(quick_answers, 0);
 }
 
 class CoordinationSweep : public ::testing::TestWithParam<int> {};

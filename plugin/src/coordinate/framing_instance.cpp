@@ -57,6 +57,11 @@ constexpr int kEdges[12][2] = {{0, 0}, {2, 0}, {4, 0}, {6, 0}, {0, 1}, {1, 1}, {
 // Each edge is first sampled at this many intervals so that an edge entering and leaving
 // the frustum (two crossings) is not mistaken for one lying wholly outside.
 constexpr int kEdgeSamples = 8;
+// A region's edges bulge beyond the sphere through its corners. The widest boxes of the
+// library span 0.8 in theta (144 degrees of arc about a target): the arc's midpoint is then
+// 0.7 R from the corners' centroid while the corners are 0.95 R from it, so 1.5x the corner
+// radius bounds the region (tests compare with the full dichotomy on random frustums).
+constexpr double kBulge = 1.5;
 
 double bisect(const FramingInstance& r, const geometry::Frustum& f, Vec3 a, Vec3 b, bool a_in, double tol) {
   // Returns the crossing as a fraction between a (0) and b (1).
@@ -71,7 +76,26 @@ double bisect(const FramingInstance& r, const geometry::Frustum& f, Vec3 a, Vec3
 
 }  // namespace
 
-RegionVisibility classify(const FramingInstance& region, const geometry::Frustum& frustum, double tolerance) {
+RegionVisibility classify(const FramingInstance& region, const geometry::Frustum& frustum, double tolerance,
+                          bool quick) {
+  // Quick answers from a sphere about the corners, grown by kBulge for the region's curved
+  // edges: wholly beyond one plane is not visible, wholly inside every plane is fully visible.
+  if (quick) {
+    const auto corners = region.corners();
+    Vec3 c = Vec3::Zero();
+    for (const auto& p : corners) c += p;
+    c /= 8.0;
+    double r = 0;
+    for (const auto& p : corners) r = std::max(r, (p - c).norm());
+    r = r * kBulge + 1e-9;
+    bool all_inside = true;
+    for (const auto& pl : frustum.planes) {
+      const double d = pl.n.dot(c) + pl.d;
+      if (d < -r) return {Visibility::NotVisible, 0.0};
+      all_inside &= d > r;
+    }
+    if (all_inside) return {Visibility::Full, 1.0};
+  }
   double inside = 0;
   for (const auto& e : kEdges) {
     const Vec3 start(e[0] & 1, e[0] >> 1 & 1, e[0] >> 2 & 1);

@@ -48,7 +48,9 @@ struct RegionVisibility {
   Visibility visibility = Visibility::NotVisible;
   double inside_fraction = 0;  // fraction of edge length inside the frustum
 };
-RegionVisibility classify(const FramingInstance& region, const geometry::Frustum& frustum, double tolerance = 1e-3);
+// quick: first try a bounding sphere of the region against the planes (same answer, cheaper).
+RegionVisibility classify(const FramingInstance& region, const geometry::Frustum& frustum, double tolerance = 1e-3,
+                          bool quick = true);
 
 // Centre (u coordinates) of the largest part of the region outside the frustum, found on a
 // regular grid of samples in u; nullopt when no sample is outside.
