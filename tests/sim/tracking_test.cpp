@@ -35,7 +35,7 @@ void random_path(int segments, unsigned seed, std::vector<dc_vec3>& keys, std::v
   portals.assign(keys.size(), dc_portal{});
   for (size_t i = 1; i + 1 < keys.size(); ++i)
     portals[i] = {keys[i], {keys[i + 1].x - keys[i - 1].x, keys[i + 1].y - keys[i - 1].y, keys[i + 1].z - keys[i - 1].z},
-                  radius(rng)};
+                  radius(rng), -1, -1};
 }
 
 struct Flight {
