@@ -129,12 +129,8 @@ TEST_P(Seeded, ChainedSequencesFollowedByInversesReturn) {
   std::uniform_real_distribution<double> u(-1, 1);
   // View-angle steps re-solve the orientation from the framing they start from, so mixed with
   // heading-relative moves their inverse would use a slightly different heading; they are
-  // chained on their own below.
-  // Known defect (issue 4 report): chained view-angle steps starting near a grown safety cap
-  // drift by up to 0.16 m, so the view-only variant runs only under --gtest_also_run_disabled_tests.
-  const bool view_only = false;
-  const std::vector<Kind> kinds = view_only ? std::vector<Kind>{Kind::ViewAngle}
-      : std::vector<Kind>{Kind::Forward, Kind::Left, Kind::Up, Kind::Pan, Kind::Tilt, Kind::Dolly};
+  // chained on their own below (ChainedViewAngleStepsFollowedByInversesReturn).
+  const std::vector<Kind> kinds{Kind::Forward, Kind::Left, Kind::Up, Kind::Pan, Kind::Tilt, Kind::Dolly};
   for (int trial = 0; trial < 10; ++trial) {
     const auto q0 = random_start(rng);
     std::vector<std::pair<Kind, Vec2>> steps;
@@ -157,11 +153,14 @@ TEST_P(Seeded, ChainedSequencesFollowedByInversesReturn) {
     std::string seq;
     for (const auto& st : steps) seq += std::string(kind_name(st.first)) + " ";
     EXPECT_LT((q.position - q0.position).norm(), kReturnTol) << "trial " << trial << ": " << seq;
-    if (!view_only) EXPECT_NEAR(wrap_angle(q.yaw - q0.yaw), 0, 1e-9);
+    EXPECT_NEAR(wrap_angle(q.yaw - q0.yaw), 0, 1e-9);
   }
 }
 
-TEST_P(Seeded, DISABLED_ChainedViewAngleStepsFollowedByInversesReturn) {
+// Each step is its own interaction started from the last output, so each re-derives its view
+// surface from its start: this holds because that surface is a function of the position
+// (ViewSurfacesAreNestedAndFoundAgain).
+TEST_P(Seeded, ChainedViewAngleStepsFollowedByInversesReturn) {
   std::mt19937 rng(GetParam());
   std::uniform_real_distribution<double> u(-1, 1);
   for (int trial = 0; trial < 10; ++trial) {
@@ -174,6 +173,47 @@ TEST_P(Seeded, DISABLED_ChainedViewAngleStepsFollowedByInversesReturn) {
     }
     for (auto it = steps.rbegin(); it != steps.rend(); ++it) q = desired_pose(request(Kind::ViewAngle, q, -*it)).pose;
     EXPECT_LT((q.position - q0.position).norm(), kReturnTol) << "trial " << trial;
+  }
+}
+
+// The view-angle surface through a point passes through it, and every point of it (in
+// particular each point a view-angle step lands on) gets the same surface back: closest-convex
+// leaves and the plain convex surfaces form one nested family.
+TEST_P(Seeded, ViewSurfacesAreNestedAndFoundAgain) {
+  std::mt19937 rng(GetParam());
+  std::uniform_real_distribution<double> u(0, 1);
+  for (double ds : {0.5, 1.0, 2.5}) {
+    const toric::TwoTargets t{kA, kB, ds};
+    const double hi = toric::max_alpha(t);
+    int leaves = 0, caps = 0;
+    for (int i = 0; i < 400; ++i) {
+      // Mostly concave alphas (leaves), some convex ones; any angles, including near the axis.
+      const double alpha = i % 4 == 0 ? toric::plane_alpha(4, ds) + (hi - toric::plane_alpha(4, ds)) * u(rng)
+                                      : 0.05 + (toric::plane_alpha(4, ds) - 0.05) * u(rng);
+      const toric::DtsCoord c{alpha, 2 * u(rng) - 1, (2 * u(rng) - 1) * (i % 8 == 1 ? 1.0 : 0.999)};
+      const Vec3 p = toric::dts_to_world(t, c);
+      const ViewSurface v = view_angle_surface(t, p);
+      const toric::DtsCoord pc = toric::world_to_dts(t, p);
+      const toric::TwoTargetSurface s(v.targets, v.alpha);
+      EXPECT_LT((s.point(pc.phi, pc.theta) - p).norm(), 1e-9) << "ds " << ds << " i " << i;
+      if (!v.leaf) continue;
+      ++leaves;
+      EXPECT_NE(s.safety_type(), toric::SafetyType::Convex);
+      EXPECT_NEAR(v.targets.d_s, s.toric_radius() - 2.0, 1e-9) << "the closest_convex safety distance";
+      EXPECT_NEAR(v.alpha, toric::world_to_dts(v.targets, p).alpha, 1e-9);
+      // Other points of the same leaf find it again.
+      for (int k = 0; k < 5; ++k) {
+        const double th = (2 * u(rng) - 1) * 0.999;
+        caps += !s.on_toric_part(th);
+        const Vec3 q = s.point(2 * u(rng) - 1, th);
+        const ViewSurface w = view_angle_surface(t, q);
+        EXPECT_TRUE(w.leaf);
+        EXPECT_NEAR(w.alpha, v.alpha, 1e-9 * std::max(1.0, 1 / v.alpha));
+        EXPECT_NEAR(w.targets.d_s, v.targets.d_s, 1e-7 * std::max(1.0, v.targets.d_s));
+      }
+    }
+    EXPECT_GT(leaves, 200);
+    EXPECT_GT(caps, 50) << "the plane caps are exercised";
   }
 }
 

@@ -54,6 +54,11 @@ toric::DtsCoord fold(toric::DtsCoord c) {
   return c;
 }
 
+toric::DtsCoord add(toric::DtsCoord c, const Vec2& d) {
+  c.phi += d.x(), c.theta += d.y();
+  return c;
+}
+
 // Feasible orientation (Algorithm 1, orientation module) keeping both start screen positions
 // as well as zero roll allows.
 void aim_two(const Request& r, const Vec3& p, const Vec2& sa, const Vec2& sb, Result& out) {
@@ -70,45 +75,26 @@ void aim_selected(const Request& r, const Vec3& p, const Vec2& s, Result& out) {
   out.pose = pose_at(p, yt->yaw, yt->tilt);
 }
 
-// The closest-convex surface (toric::closest_convex) of some alpha that passes through p:
-// the fixed point alpha = alpha of p on closest_convex(t, alpha).
-std::optional<toric::TwoTargets> convex_leaf(const toric::TwoTargets& t, const Vec3& p) {
-  constexpr int kIterations = 60;
-  constexpr double kAlphaTol = 1e-13;  // radians: double precision on the fixed point
-  double alpha = toric::world_to_dts(t, p).alpha;
-  for (int i = 0; i < kIterations; ++i) {
-    const toric::TwoTargets tc = toric::closest_convex(t, alpha);
-    if (!toric::in_dts(tc, p, 1e-6)) return std::nullopt;
-    const double next = toric::world_to_dts(tc, p).alpha;
-    if (std::abs(next - alpha) < kAlphaTol) return tc;
-    alpha = next;
-  }
-  return std::nullopt;
-}
-
 Result view_angle(const Request& r) {
   Result out;
   const Vec2 d = r.value;
   if (r.targets.size() == 1) {
     const toric::OneTarget one{r.targets[0], 0.0, r.drone.safety_distance};
     const Vec2 s = screen_of(r.drone.camera, r.start, r.targets[0]);
-    toric::DtsCoord c = toric::world_to_dts(one, r.start.position);
-    c.phi += d.x(), c.theta += d.y();
-    aim_selected(r, toric::dts_to_world(one, fold(c)), s, out);
+    aim_selected(r, toric::dts_to_world(one, fold(add(toric::world_to_dts(one, r.start.position), d))), s, out);
     return out;
   }
   const toric::TwoTargets t{r.targets[0], r.targets[1], r.drone.safety_distance};
   const Vec2 sa = screen_of(r.drone.camera, r.start, t.a), sb = screen_of(r.drone.camera, r.start, t.b);
-  const toric::DtsCoord c0 = toric::world_to_dts(t, r.start.position);
   // Paper section 5: a concave (#1) surface makes the nearer target's size jump near the
-  // alignment; the closest convex surface (#3) keeps the motion C1. The leaf of that convex
-  // family through the start is found from the start alone, so an inverse step finds the same
-  // leaf again; a start with no such leaf keeps its own surface.
-  const auto leaf = convex_leaf(t, r.start.position);
-  const toric::TwoTargets& surface = leaf ? *leaf : t;
-  toric::DtsCoord c = toric::world_to_dts(surface, r.start.position);
-  c.phi += d.x(), c.theta += d.y();
-  aim_two(r, toric::dts_to_world(surface, fold(c)), sa, sb, out);
+  // alignment; the closest convex surface (#3) keeps the motion C1. The view surfaces are
+  // nested (a foliation), so the one through the start is a function of the start alone and a
+  // step that lands on it finds it again: chained steps and their inverses stay on one surface.
+  const ViewSurface v = view_angle_surface(t, r.start.position);
+  const toric::TwoTargetSurface surface(v.targets, v.alpha);
+  // phi and theta are angles about the targets' axis and midpoint: the same on every surface.
+  const toric::DtsCoord c = fold(add(toric::world_to_dts(t, r.start.position), d));
+  aim_two(r, surface.point(c.phi, c.theta), sa, sb, out);
   return out;
 }
 
@@ -284,6 +270,42 @@ void validate(const Request& r) {
   for (const Vec3& t : r.targets)
     if ((r.start.position - t).norm() < 1e-9)
       fail(Status::Degenerate, "the start pose coincides with a target at (", t.x(), ", ", t.y(), ", ", t.z(), ")");
+}
+
+ViewSurface view_angle_surface(const toric::TwoTargets& t, const Vec3& p) {
+  // Section coordinates (docs/toric.md): x along AB from A, y >= 0 the distance to the axis;
+  // the view surfaces are symmetric about x = d/2, so x is measured from the nearer target.
+  const toric::SectionFrame f = toric::section_frame(t);
+  if (!geometry::finite(p)) fail(Status::InvalidArgument, "position is not finite");
+  const double d = f.separation, ds = t.d_s;
+  const Vec3 v = p - f.origin;
+  const double x_ab = v.dot(f.u);
+  const double x = std::min(x_ab, d - x_ab), y = (v - x_ab * f.u).norm();
+  const double r_plane = d / 2 + ds;  // toric radius whose own replacements are planes
+  if (y > 0) {
+    // Toric arc of the leaf: the circle through A, B and P (centre (d/2, h), radius r) when P
+    // is on its quarter from the apex down to its point farthest from M along the axis
+    // (y >= h), where the leaf's plane cap begins.
+    const double h = (x * x - d * x + y * y) / (2 * y);
+    const double r = std::hypot(d / 2, h);
+    if (r > r_plane && y >= h) {
+      const double rho2 = (x - d / 2) * (x - d / 2) + y * y;
+      const double alpha = std::atan2(y * d, rho2 - d * d / 4);  // the angle APB
+      if (alpha >= toric::kMinAlpha) return {toric::TwoTargets{t.a, t.b, r - d / 2}, alpha, true};
+    }
+    // Plane cap of the leaf: the disk x = d/2 - r, y <= h(r). Below its circle's centre
+    // (y < h) P is inside that leaf, hence on the cap of a smaller one; the height test is
+    // implied (and skipped: at the junction rounding could fail both tests).
+    const double rc = d / 2 - x;
+    if (rc > r_plane) {
+      const double alpha = std::asin(d / (2 * rc));
+      if (alpha >= toric::kMinAlpha) return {toric::TwoTargets{t.a, t.b, -x}, alpha, true};
+    }
+  }
+  // Inside the plain surface whose caps are planes: the plain surfaces are convex (#2) or
+  // plane (#3) there and the view angle moves on them.
+  const double alpha = toric::world_to_dts(t, p).alpha;
+  return {t, std::clamp(alpha, toric::kMinAlpha, toric::max_alpha(t)), false};
 }
 
 Result desired_pose(const Request& r) { return desired_in(r, Vertical{}); }

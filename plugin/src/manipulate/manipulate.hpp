@@ -8,6 +8,7 @@
 #include "geometry/camera.hpp"
 #include "manipulate/push_pull.hpp"
 #include "manipulate/search_curve.hpp"
+#include "toric/drone_toric_space.hpp"
 
 namespace dronecine::manipulate {
 
@@ -54,6 +55,19 @@ Result manipulate(const scene::Scene& sc, const Request& r);
 
 // The pose before push/pull (what the manipulator asks for in free space).
 Result desired_pose(const Request& r);
+
+// The surface the view-angle manipulator moves on through p (paper section 5): the Drone
+// Toric surface of p when it is convex (#2) or a plane (#3); on the concave (#1) side, the
+// "closest convex" leaf (toric::closest_convex: same alpha, d_S grown to r - d/2 so that the
+// replacements are planes) that passes through p. These surfaces are nested (one through each
+// point), so the leaf is found in closed form and a point a step placed on a leaf gets that
+// leaf back: chained steps and their inverses return (docs/manipulators.md).
+struct ViewSurface {
+  toric::TwoTargets targets;  // d_s is the leaf's (grown) safety distance
+  double alpha = 0;           // radians; TwoTargetSurface(targets, alpha) passes through p
+  bool leaf = false;          // true: a closest-convex leaf (d_s grown); false: p's own surface
+};
+ViewSurface view_angle_surface(const toric::TwoTargets& t, const Vec3& p);
 
 // True if q is a valid output: free, inside bounds, >= d_S from targets, zero roll/pitch,
 // tilt in range. Tests and the C ABI's self-check use it.
