@@ -76,17 +76,17 @@ void write_csv(const RunDrone& d, const std::string& file) {
 void write_topview(const Context& ctx, ScenarioRun& run, const std::string& file) {
   Svg svg = roadmap_top_view(ctx, false);
   for (const auto& t : run.targets()) {
-    svg.polyline(xy_of(t.path.data(), static_cast<int32_t>(t.path.size())), "fill='none' stroke='#2a9d4b' stroke-width='3'");
+    svg.polyline(xy_of(t.path.data(), static_cast<int32_t>(t.path.size())), "stroke='#2a9d4b' stroke-width='3'");
     if (!t.path.empty()) svg.text(t.path.front().x, t.path.front().y, t.name, "font-size='14' fill='#2a9d4b'");
   }
   for (const auto& d : run.drones()) {
     for (const auto& p : d.paths)
-      svg.polyline(xy_of(p.data(), static_cast<int32_t>(p.size())), "fill='none' stroke='#3060d0' stroke-width='1.5' stroke-dasharray='4,3'");
+      svg.polyline(xy_of(p.data(), static_cast<int32_t>(p.size())), "stroke='#3060d0' stroke-width='1.5' stroke-dasharray='4,3'");
     for (const auto& c : d.curves)
-      svg.polyline(xy_of(c.data(), static_cast<int32_t>(c.size())), "fill='none' stroke='#f08020' stroke-width='2'");
+      svg.polyline(xy_of(c.data(), static_cast<int32_t>(c.size())), "stroke='#f08020' stroke-width='2'");
     std::vector<dc_vec3> flown;
     for (const auto& s : d.samples) flown.push_back(s.state.position);
-    svg.polyline(xy_of(flown.data(), static_cast<int32_t>(flown.size())), "fill='none' stroke='#111' stroke-width='1.5'");
+    svg.polyline(xy_of(flown.data(), static_cast<int32_t>(flown.size())), "stroke='#111' stroke-width='1.5'");
     if (!flown.empty()) {
       svg.circle(flown.front().x, flown.front().y, 0.2, "fill='#111'");
       svg.text(flown.front().x + 0.3, flown.front().y + 0.3, d.name, "font-size='13'");
