@@ -44,7 +44,6 @@ target_include_directories(dronecine_core PUBLIC
 target_compile_options(dronecine_core PRIVATE ${DC_WARNINGS})
 target_link_libraries(dronecine_core PUBLIC Eigen3::Eigen fcl embree assimp::assimp
   nlohmann_json::nlohmann_json PkgConfig::IPOPT Threads::Threads)
-target_compile_definitions(dronecine_core PUBLIC DC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # ---- dronecine: the shared plugin behind dronecine.h ------------------------------------
 file(GLOB DC_API_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/plugin/src/api/*.cpp)
