@@ -2,7 +2,8 @@
 //                  [--tracker udp://[HOST:]PORT | replay:FILE.csv|FILE.bvh] [-o OUTDIR]
 // Flies real AR.Drone 2.0s (or loopback emulators) through connect -> trim -> take off ->
 // fly -> land under the safety supervisor, and records telemetry.csv + fly_report.json.
-// The director's commands come from director_step() below: the same loop as `run`.
+// The director's commands come from director_motions() (fly_director.hpp): the same loop as
+// `run`, with the drones external.
 #include <poll.h>
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 #include "dronecine_hw/clock.hpp"
 #include "dronecine_hw/emulator_tracker.hpp"
 #include "dronecine_hw/flight_sequencer.hpp"
+#include "fly_director.hpp"
 #include "run_loop.hpp"
 #include "scenario.hpp"
 
@@ -45,42 +47,6 @@ struct Fleet {
   std::vector<std::string> names;  // "192.168.1.1" or "emulator 127.0.0.1:port"
 };
 
-// ---- the director ------------------------------------------------------------------------
-// The same director loop as `run` (ScenarioRun over dc_step), with the drones external: each
-// tick of the Flying phase the tracked, latency-compensated poses go in and the commands come
-// out. dc_command already carries AT*PCMD's signs, so it is forwarded as is; whatever comes
-// back passes the safety supervisor (geofence, tracking staleness, link loss, panic) before
-// it reaches a drone. A drone the tracker lost this tick is left to hover.
-std::vector<std::optional<hw::Motion>> director_step(ScenarioRun& run, double t, double dt,
-                                                     const std::vector<hw::DroneView>& drones) {
-  std::vector<std::optional<dc_drone_state>> states(run.drones().size());
-  for (const auto& v : drones) {
-    if (v.index < 0 || v.index >= static_cast<int>(states.size()) || !v.pose) continue;
-    dc_drone_state st{};
-    st.position = {v.pose->position.x(), v.pose->position.y(), v.pose->position.z()};
-    st.velocity = {v.pose->velocity.x(), v.pose->velocity.y(), v.pose->velocity.z()};
-    // Yaw from the tracked body's forward axis (+Y of the body is the camera's view).
-    const Eigen::Vector3d fwd = v.pose->orientation * Eigen::Vector3d::UnitY();
-    st.yaw = std::atan2(-fwd.x(), fwd.y());
-    // Attitude from the drone's own navdata (the LQR's tilt state); same signs as dc_drone_state.
-    if (v.link && v.link->telemetry().valid) {
-      st.roll = v.link->telemetry().roll;
-      st.pitch = v.link->telemetry().pitch;
-    }
-    states[v.index] = st;
-  }
-  const auto commands = run.step_external(t, dt, states);
-  std::vector<std::optional<hw::Motion>> out(drones.size());
-  for (size_t k = 0; k < drones.size(); ++k) {
-    const int i = drones[k].index;
-    if (i < 0 || i >= static_cast<int>(commands.size()) || !commands[i]) continue;
-    const dc_command& c = *commands[i];
-    out[k] = hw::Motion{c.roll, c.pitch, c.vertical_speed, c.yaw_rate};
-  }
-  return out;
-}
-// ------------------------------------------------------------------------------------------
-
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
 
@@ -91,16 +57,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   while (std::getline(ss, part, sep))
     if (!part.empty()) out.push_back(part);
   return out;
-}
-
-hw::SafetyConfig fence_from_scene(const Context& ctx) {
-  dc_scene_info info{};
-  info.size = sizeof info;
-  ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
-  hw::SafetyConfig c;
-  c.geofence.min = {info.bounds_min.x, info.bounds_min.y, info.floor_z};
-  c.geofence.max = {info.bounds_max.x, info.bounds_max.y, info.ceiling_z};
-  return c;
 }
 
 uint16_t parse_port(const std::string& text, const std::string& option) {
@@ -146,10 +102,9 @@ std::unique_ptr<hw::TrackerSource> make_tracker(const std::string& spec, const s
 
 // Emulated drones start on the floor, spread along x from the fence's corner.
 void add_emulators(Fleet& f, int count, const hw::SafetyConfig& fence) {
-  const Eigen::Vector3d base = fence.geofence.min + Eigen::Vector3d(1.0, 1.0, 0);
   for (int i = 0; i < count; ++i) {
     hw::EmulatorConfig ec;
-    ec.start_position = base + Eigen::Vector3d(1.5 * i, 0, 0);
+    ec.start_position = emulator_start(fence, i);
     f.emulators.push_back(std::make_unique<hw::ArDroneEmulator>(ec));
     hw::LinkConfig lc;
     lc.drone_ip = lc.local_ip = "127.0.0.1";
@@ -301,12 +256,7 @@ int fly(const FlyOptions& o) {
   std::vector<hw::ArDroneLink*> links;
   for (auto& l : f.links) links.push_back(l.get());
   hw::FlightSequencer seq(links, safety, *f.drone_tracker, cfg);
-  double last_t = 0;
-  seq.set_director([&](double t, const std::vector<hw::DroneView>& d) {
-    const double dt = std::max(1e-3, t - last_t);
-    last_t = t;
-    return director_step(run, t, dt, d);
-  });
+  seq.set_director(make_director(run));
   Telemetry tel((std::filesystem::path(o.out) / "telemetry.csv").string());
 
   std::signal(SIGINT, on_sigint);
