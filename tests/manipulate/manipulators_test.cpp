@@ -91,7 +91,9 @@ TEST_P(Seeded, PositionManipulatorPlacesSelectedTargetAndKeepsTheOther) {
     const int other = 1 - r.selected;
     const double other_err = (screen(r, out.pose, other) - screen(r, q0, other)).norm();
     exact += out.exact;
-    if (out.exact) EXPECT_LT(other_err, 1e-3) << "exact means the other target's framing is kept";
+    if (out.exact) {
+      EXPECT_LT(other_err, 1e-3) << "exact means the other target's framing is kept";
+    }
     EXPECT_LT(other_err, 0.15) << "drags of <= 0.11 move the other target by less than 0.15";
     // The new viewpoint stays in the start's control space.
     const double th = std::abs(toric::world_to_dts(toric::TwoTargets{kA, kB, 1.0}, out.pose.position).theta);
@@ -248,7 +250,9 @@ TEST_P(Seeded, EveryOutputIsValidWithObstacles) {
     EXPECT_EQ(out.pose.roll, 0);
     EXPECT_GE(out.pose.tilt, r.drone.tilt.min);
     EXPECT_LE(out.pose.tilt, r.drone.tilt.max);
-    if (out.collision == PushPull::Blocked) EXPECT_EQ(out.pose.position, q0.position);
+    if (out.collision == PushPull::Blocked) {
+      EXPECT_EQ(out.pose.position, q0.position);
+    }
   }
   RecordProperty("pushed", pushed);
   RecordProperty("blocked", blocked);
