@@ -16,7 +16,7 @@ foreach(dir ${DC_TEST_DIRS})
   target_compile_options(test_${name} PRIVATE ${DC_WARNINGS})
   target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(test_${name} PRIVATE DC_SAMPLES_DIR="${DC_SAMPLES_DIR}"
-    DC_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared" DC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    DC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   if(name STREQUAL "api")
     target_link_libraries(test_${name} PRIVATE dronecine GTest::gtest GTest::gtest_main)
   elseif(name STREQUAL "host")

@@ -190,7 +190,7 @@ TEST(ReplayTracker, CsvErrorsNameFileAndLine) {
 }
 
 TEST(ReplayTracker, BvhHipsAndHeadFromTheCmuWalk) {
-  const std::string file = std::string(DC_SHARED_DIR) + "/data/mocap/cmu_131_01_walk.bvh";
+  const std::string file = std::string(DC_SAMPLES_DIR) + "/mocap/cmu_131_01_walk.bvh";
   const Track hips = load_bvh_track(file, "Hips");
   const Track head = load_bvh_track(file, "Head");
   ASSERT_EQ(hips.size(), 995u);
