@@ -81,13 +81,16 @@ void counters(benchmark::State& st, const World& w, double nodes, double found, 
   st.SetLabel(kScenes[st.range(0)]);
 }
 
-void BM_Framing(benchmark::State& st, plan::Metric metric) {
+// same_targets: every query keeps the targets of the first one (only start and goal change),
+// as in the coordinator's tentative plans; the planner then reuses its tau coordinates.
+void BM_Framing(benchmark::State& st, plan::Metric metric, bool same_targets) {
   World& w = world(static_cast<int>(st.range(0)));
   size_t i = 0;
   double nodes = 0, found = 0, plans = 0, expansions = 0;
   for (auto _ : st) {
     auto r = w.framing[i++ % w.framing.size()];
     r.metric = metric;
+    if (same_targets) r.target_a = w.framing[0].target_a, r.target_b = w.framing[0].target_b;
     const plan::Path p = w.planner.plan_framing({w.map, w.tags, *w.scene}, r);
     benchmark::DoNotOptimize(p.cost);
     plans += 1;
@@ -119,8 +122,9 @@ void BM_RoadmapBuild(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Framing, tau, plan::Metric::Tau)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Framing, euclidean, plan::Metric::Euclidean)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, tau, plan::Metric::Tau, false)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, euclidean, plan::Metric::Euclidean, false)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, tau_same_targets, plan::Metric::Tau, true)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sketch)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoadmapBuild)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_MAIN();

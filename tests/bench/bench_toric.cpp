@@ -42,6 +42,27 @@ void BM_WorldToDts(benchmark::State& s) {
 }
 BENCHMARK(BM_WorldToDts);
 
+// The same positions through a frame prepared once (what the framing planner does per plan).
+void BM_WorldToDtsPrepared(benchmark::State& s) {
+  std::vector<Vec3> ps;
+  for (const auto& c : coords(1024)) ps.push_back(toric::dts_to_world(kTargets, c));
+  const toric::DtsFrame frame(kTargets);
+  size_t i = 0;
+  for (auto _ : s) benchmark::DoNotOptimize(frame.to_dts(ps[i++ & 1023]));
+  s.SetItemsProcessed(s.iterations());
+}
+BENCHMARK(BM_WorldToDtsPrepared);
+
+// The original per-call solve (both candidates on freshly built surfaces), for comparison.
+void BM_WorldToDtsReference(benchmark::State& s) {
+  std::vector<Vec3> ps;
+  for (const auto& c : coords(1024)) ps.push_back(toric::dts_to_world(kTargets, c));
+  size_t i = 0;
+  for (auto _ : s) benchmark::DoNotOptimize(toric::reference_world_to_dts(kTargets, ps[i++ & 1023]));
+  s.SetItemsProcessed(s.iterations());
+}
+BENCHMARK(BM_WorldToDtsReference);
+
 void BM_OrientationTwoTargets(benchmark::State& s) {
   geometry::CameraModel cam;
   const Vec3 targets[2] = {kTargets.a, kTargets.b};

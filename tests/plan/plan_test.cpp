@@ -226,6 +226,40 @@ TEST(Framing, TinyExpansionBudgetTimesOut) {
   EXPECT_EQ(w.planner.plan_framing(w.in(), r).status, PlanStatus::Timeout);
 }
 
+// The planner keeps tau coordinates across plans while the targets are unchanged. A reused
+// planner must give exactly what a fresh one gives: same targets with new endpoints, targets
+// changed and changed back, one-target requests in between, and another roadmap of the same
+// scene (whose node ids mean other positions).
+TEST(Framing, TauCacheAcrossPlansGivesTheFreshPlannersResults) {
+  auto& w = studio();
+  roadmap::BuildParams p;
+  p.visibility_rays = 4;
+  p.seed = 7;
+  roadmap::Roadmap other_map = roadmap::build_roadmap(*w.scene, p);
+  roadmap::Tags other_tags(other_map);
+  ASSERT_NE(other_map.node_count(), w.map.node_count());
+  std::mt19937_64 rng(31);
+  Planner reused;
+  int found = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    auto r = request(free_point(w, rng), free_point(w, rng), Metric::Tau);
+    if (trial % 6 == 3) r.target_b = Vec3(9, 4, 1.5);    // targets change, then change back
+    if (trial % 6 == 5) r.target_count = 1, r.target_yaw = 0.4 * trial;
+    if (trial % 8 == 7) r.metric = Metric::Euclidean;
+    const bool other = trial % 5 == 4;
+    const PlanInputs in = other ? PlanInputs{other_map, other_tags, *w.scene} : w.in();
+    const Path a = reused.plan_framing(in, r);
+    Planner fresh;
+    const Path b = fresh.plan_framing(in, r);
+    ASSERT_EQ(a.status, b.status) << "trial " << trial;
+    EXPECT_EQ(a.nodes, b.nodes) << "trial " << trial;
+    EXPECT_EQ(a.cost, b.cost) << "trial " << trial;
+    EXPECT_EQ(a.expansions, b.expansions) << "trial " << trial;
+    found += a.found() ? 1 : 0;
+  }
+  EXPECT_GE(found, 16);
+}
+
 TEST(Framing, BadRequestsAreRefusedByName) {
   auto& w = studio();
   auto r = request(Vec3(1, 1, 1), Vec3(2, 2, 2), Metric::Tau);

@@ -2,8 +2,10 @@
 // coordinates (surface safety, C1 junctions, round trips, the toric angle, regions, bad input).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "common/error.hpp"
 #include "toric/drone_toric_space.hpp"
@@ -183,6 +185,68 @@ TEST_P(ToricSweep, OneTargetRoundTripAndSafety) {
     EXPECT_NEAR(b.theta, c.theta, 1e-9);
     EXPECT_LT((dts_to_world(t, b) - p).norm(), 1e-9);
   }
+}
+
+// The prepared frame (closed-form alpha, what world_to_dts now runs) against the original
+// per-call solve, on random points near and far, points on surfaces close to the junctions
+// (where both closed forms nearly apply), near the axis and inside the excluded zones.
+TEST_P(ToricSweep, PreparedFrameMatchesTheReferenceSolve) {
+  Rng rng(GetParam() + 700);
+  int compared = 0;
+  double worst = 0;
+  for (int i = 0; i < 400; ++i) {
+    const TwoTargets t = random_targets(rng);
+    const DtsFrame frame(t);
+    EXPECT_EQ(frame.max_alpha(), max_alpha(t));
+    const Vec3 mid = 0.5 * (t.a + t.b);
+    const double d = (t.b - t.a).norm();
+    std::vector<Vec3> points;
+    for (double scale : {0.5 * d + t.d_s, 3 * (d + t.d_s), 30.0, 200.0})
+      for (int k = 0; k < 10; ++k) points.push_back(mid + rng.vec(scale));
+    for (int k = 0; k < 10; ++k) {
+      const TwoTargetSurface s(t, random_alpha(rng, t));
+      const double j = s.junction_theta();
+      const double sign = rng.uni(0, 1) < 0.5 ? -1 : 1;
+      for (double e : {0.0, 1e-14, -1e-14, 1e-9, -1e-9, 1e-5, -1e-5}) {
+        const double th = std::clamp(j + e, 0.0, 1.0);
+        points.push_back(s.point(rng.uni(-1, 1), sign * th));
+        points.push_back(s.point(rng.uni(-1, 1), sign * (1 - th)));
+      }
+    }
+    const Vec3 u = (t.b - t.a) / d;
+    for (double along : {-3.0, -1.0, -0.5, 0.3, 1.5, 4.0})
+      points.push_back(t.a + along * d * u + rng.vec(1e-7));
+    points.push_back(t.a);
+    points.push_back(mid);
+    for (const Vec3& p : points) {
+      const DtsCoord ref = reference_world_to_dts(t, p);
+      const DtsCoord fast = frame.to_dts(p);
+      const DtsCoord free = world_to_dts(t, p);
+      ++compared;
+      worst = std::max({worst, std::abs(fast.alpha - ref.alpha), std::abs(fast.phi - ref.phi),
+                        std::abs(fast.theta - ref.theta)});
+      EXPECT_NEAR(fast.alpha, ref.alpha, 1e-12) << "p " << p.transpose() << " A " << t.a.transpose() << " B "
+                                                << t.b.transpose() << " d_s " << t.d_s;
+      EXPECT_NEAR(fast.phi, ref.phi, 1e-12) << "p " << p.transpose();
+      EXPECT_NEAR(fast.theta, ref.theta, 1e-12) << "p " << p.transpose();
+      EXPECT_EQ(free.alpha, fast.alpha);
+      EXPECT_EQ(free.phi, fast.phi);
+      EXPECT_EQ(free.theta, fast.theta);
+      EXPECT_EQ(frame.to_world(fast), dts_to_world(t, fast));
+    }
+  }
+  EXPECT_GT(compared, 30000);
+  RecordProperty("worst_difference", std::to_string(worst));
+}
+
+TEST(ToricPreparedFrame, RefusesWhatTheFreeFunctionsRefuse) {
+  EXPECT_EQ(status_of([] { DtsFrame(TwoTargets{{1, 1, 1}, {1, 1, 1}, 1.0}); }), Status::Degenerate);
+  EXPECT_EQ(status_of([] { DtsFrame(TwoTargets{{0, 0, 0}, {2, 0, 0}, 0.0}); }), Status::InvalidArgument);
+  EXPECT_EQ(status_of([] { DtsFrame(TwoTargets{{NAN, 0, 0}, {2, 0, 0}, 1.0}); }), Status::InvalidArgument);
+  const DtsFrame f(TwoTargets{{0, 0, 0}, {2, 0, 0}, 1.0});
+  EXPECT_EQ(status_of([&] { f.to_dts(Vec3(NAN, 0, 0)); }), Status::InvalidArgument);
+  EXPECT_EQ(status_of([&] { f.to_world({0.3, 1.5, 0.5}); }), Status::InvalidArgument);
+  EXPECT_EQ(status_of([&] { f.to_world({kPi - 0.01, 0, 0.5}); }), Status::InvalidArgument);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ToricSweep, ::testing::Values(1u, 2u, 3u));

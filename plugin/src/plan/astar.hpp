@@ -15,33 +15,36 @@ namespace dronecine::plan {
 class SearchSpace {
  public:
   void reset(size_t n) {
-    if (mark_.size() < n) {
-      mark_.assign(n, 0);
-      g_.resize(n);
-      parent_.resize(n);
-      closed_.assign(n, 0);
+    if (state_.size() < n) {
+      state_.assign(n, State{});
       stamp_ = 0;
     }
     if (++stamp_ == 0) {
-      std::fill(mark_.begin(), mark_.end(), 0);
+      for (State& s : state_) s.mark = 0;
       stamp_ = 1;
     }
     heap_ = {};
   }
-  bool seen(size_t i) const { return mark_[i] == stamp_; }
-  double g(size_t i) const { return seen(i) ? g_[i] : INFINITY; }
-  int64_t parent(size_t i) const { return parent_[i]; }
-  bool closed(size_t i) const { return seen(i) && closed_[i]; }
+  bool seen(size_t i) const { return state_[i].mark == stamp_; }
+  double g(size_t i) const { return seen(i) ? state_[i].g : INFINITY; }
+  int64_t parent(size_t i) const { return state_[i].parent; }
+  bool closed(size_t i) const { return seen(i) && state_[i].closed; }
 
+  // True when relax(i, g, ...) would record g: i is new, or open with a higher cost.
+  bool improves(size_t i, double g) const {
+    const State& s = state_[i];
+    return !(s.mark == stamp_ && (s.closed || s.g <= g));
+  }
   // Records a better cost for i and queues it with priority f.
   bool relax(size_t i, double g, int64_t parent, double f) {
-    if (seen(i) && (closed_[i] || g_[i] <= g)) return false;
-    if (!seen(i)) {
-      mark_[i] = stamp_;
-      closed_[i] = 0;
+    if (!improves(i, g)) return false;
+    State& s = state_[i];
+    if (s.mark != stamp_) {
+      s.mark = stamp_;
+      s.closed = 0;
     }
-    g_[i] = g;
-    parent_[i] = parent;
+    s.g = g;
+    s.parent = parent;
     heap_.push({f, static_cast<int64_t>(i)});
     return true;
   }
@@ -50,8 +53,8 @@ class SearchSpace {
     while (!heap_.empty()) {
       const int64_t i = heap_.top().second;
       heap_.pop();
-      if (!closed_[i]) {
-        closed_[i] = 1;
+      if (!state_[i].closed) {
+        state_[i].closed = 1;
         return i;
       }
     }
@@ -60,10 +63,14 @@ class SearchSpace {
 
  private:
   using Item = std::pair<double, int64_t>;
-  std::vector<uint32_t> mark_;
-  std::vector<double> g_;
-  std::vector<int64_t> parent_;
-  std::vector<uint8_t> closed_;
+  // One record per state, so a relaxation touches one cache line instead of four arrays.
+  struct State {
+    double g = 0;
+    int64_t parent = -1;
+    uint32_t mark = 0;
+    uint8_t closed = 0;
+  };
+  std::vector<State> state_;
   uint32_t stamp_ = 0;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap_;
 };
@@ -94,7 +101,8 @@ SearchOutcome best_first(SearchSpace& ws, const std::vector<std::pair<int64_t, d
     const double gu = ws.g(u);
     expand(u, [&](int64_t v, double cost) {
       const double gv = gu + cost;
-      ws.relax(v, gv, u, priority(v, gv));
+      // The priority (for A*, the heuristic) only for relaxations that are recorded.
+      if (ws.improves(v, gv)) ws.relax(v, gv, u, priority(v, gv));
     });
   }
   return out;

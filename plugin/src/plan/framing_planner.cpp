@@ -2,7 +2,10 @@
 // length L = [1 + w_o O] D_tau, D_tau^2 = D_s^2 + D_h^2 in tau-space (alpha, phi, theta, z).
 // The heuristic D_tau(n, goal) is admissible and consistent: L >= D_tau for every arc and
 // D_tau is a metric. The Euclidean metric swaps D_tau for metres (Oskam et al. 2009).
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <optional>
 
 #include "common/error.hpp"
 #include "plan/planner.hpp"
@@ -16,6 +19,7 @@ using Vec4 = Eigen::Vector4d;
 namespace {
 
 constexpr double kTwoPi = 2 * geometry::kPi;
+constexpr double kInvTwoPi = 1 / kTwoPi;
 
 // theta is periodic with period 2: theta = +1 and -1 are the same meridian behind A, so an
 // arc crossing it is short, not 2 long. Without this the chart's seam would be a wall.
@@ -24,7 +28,8 @@ double theta_gap(double a, double b) {
   return d > 1 ? 2 - d : d;
 }
 
-// tau-space of one plan: targets held static (the paper replans when they move).
+// tau-space of one plan: targets held static (the paper replans when they move). The DTS
+// frame of the two targets is prepared once per plan (toric::DtsFrame).
 class TauSpace {
  public:
   TauSpace(const FramingRequest& r, const scene::Scene& sc, double drone_radius) : r_(r) {
@@ -32,28 +37,43 @@ class TauSpace {
     z_span_ = std::max(1e-6, sc.ceiling_z() - sc.floor_z() - 2 * drone_radius);
     // One target: alpha is a radius in metres, normalised by the volume's diagonal instead of 2 pi.
     alpha_scale_ = r.target_count == 2 ? kTwoPi : sc.bounds().size().norm();
-    two_ = {r.target_a, r.target_b, r.safety_distance};
+    inv_alpha_ = 1 / alpha_scale_;
+    inv_z_ = 1 / z_span_;
     one_ = {r.target_a, r.target_yaw, r.safety_distance};
+    if (r.target_count == 2 && r.metric == Metric::Tau) {
+      try {
+        two_.emplace(toric::TwoTargets{r.target_a, r.target_b, r.safety_distance});
+      } catch (const Error&) {
+        // Left empty: every coordinate is NaN, as world_to_dts would have thrown per call.
+      }
+    }
   }
   // (alpha, phi, theta, z); NaN where the toric chart is undefined (e.g. on the line AB).
   Vec4 at(const Vec3& p) const {
     try {
-      const toric::DtsCoord c = r_.target_count == 2 ? toric::world_to_dts(two_, p) : toric::world_to_dts(one_, p);
+      if (r_.target_count == 2) {
+        if (!two_) return Vec4::Constant(NAN);
+        const toric::DtsCoord c = two_->to_dts(p);
+        return {c.alpha, c.phi, c.theta, p.z()};
+      }
+      const toric::DtsCoord c = toric::world_to_dts(one_, p);
       return {c.alpha, c.phi, c.theta, p.z()};
     } catch (const Error&) {
       return Vec4::Constant(NAN);
     }
   }
-  double distance(const Vec4& a, const Vec4& b) const {
-    const double da = (a[0] - b[0]) / alpha_scale_, dp = (a[1] - b[1]) / kTwoPi, dt = theta_gap(a[2], b[2]) / kTwoPi;
-    const double dh = std::abs(a[3] - b[3]) / z_span_;
+  // D_tau. Multiplies by the reciprocal scales (a division each would cost more than the rest:
+  // this runs for every open neighbour); the difference to dividing is an ulp.
+  double distance(const double* a, const double* b) const {
+    const double da = (a[0] - b[0]) * inv_alpha_, dp = (a[1] - b[1]) * kInvTwoPi, dt = theta_gap(a[2], b[2]) * kInvTwoPi;
+    const double dh = (a[3] - b[3]) * inv_z_;
     return std::sqrt(da * da + dp * dp + dt * dt + dh * dh);
   }
 
  private:
   const FramingRequest& r_;
-  double z_span_ = 1, alpha_scale_ = kTwoPi;
-  toric::TwoTargets two_;
+  double z_span_ = 1, alpha_scale_ = kTwoPi, inv_alpha_ = 1 / kTwoPi, inv_z_ = 1;
+  std::optional<toric::DtsFrame> two_;
   toric::OneTarget one_;
 };
 
@@ -104,33 +124,67 @@ class FramingSearch {
   void prepare() {
     const size_t total = static_cast<size_t>(n_) + 2;
     pl_.ws_.reset(total);
-    if (pl_.tau_mark_.size() < total) {
-      pl_.tau_.resize(total);
-      pl_.tau_mark_.assign(total, 0);
+    if (pl_.goal_mark_.size() < total) {
       pl_.goal_mark_.assign(total, 0);
       pl_.goal_link_.resize(total);
       pl_.goal_link_sphere_.resize(total);
     }
-    ++pl_.tau_stamp_;
+    if (req_.metric == Metric::Tau) prepare_tau_cache(total);
     ++pl_.goal_stamp_;
     for (const Link& l : goal_.links) {
       pl_.goal_mark_[l.node] = pl_.goal_stamp_;
       pl_.goal_link_[l.node] = l.length;
       pl_.goal_link_sphere_[l.node] = l.sphere;
     }
-    if (req_.metric == Metric::Tau) tau_goal_ = tau(n_ + 1);
+    if (req_.metric == Metric::Tau) {
+      const double* g = tau(n_ + 1);
+      std::copy(g, g + 4, tau_goal_);
+    }
   }
 
   Vec3 position(int32_t id) const {
     return id == n_ ? req_.start : id == n_ + 1 ? req_.goal : in_.map.portals()[id].centre;
   }
 
-  const Vec4& tau(int32_t id) {
-    if (pl_.tau_mark_[id] != pl_.tau_stamp_) {
-      pl_.tau_[id] = tau_space_.at(position(id));
-      pl_.tau_mark_[id] = pl_.tau_stamp_;
+  // The cached coordinates survive this plan when the next one has the same targets; a change
+  // of targets invalidates every entry (entries also carry their position, see planner.hpp).
+  void prepare_tau_cache(size_t total) {
+    Planner::TauKey key{};
+    key[0] = req_.target_count;
+    key[1] = req_.target_a.x(), key[2] = req_.target_a.y(), key[3] = req_.target_a.z();
+    key[8] = req_.safety_distance;
+    if (req_.target_count == 2)
+      key[4] = req_.target_b.x(), key[5] = req_.target_b.y(), key[6] = req_.target_b.z();
+    else
+      key[7] = req_.target_yaw;
+    const bool same = pl_.tau_key_set_ && std::memcmp(key.data(), pl_.tau_key_.data(), sizeof(key)) == 0;
+    if (pl_.tau_.size() < total) pl_.tau_.resize(total, Planner::TauEntry{{0, 0, 0, 0}, {0, 0, 0}, 0, 0});
+    if (!same) {
+      pl_.tau_key_ = key;
+      pl_.tau_key_set_ = true;
+      if (++pl_.tau_stamp_ == 0) {
+        for (auto& e : pl_.tau_) e.stamp = 0;
+        pl_.tau_stamp_ = 1;
+      }
     }
-    return pl_.tau_[id];
+    if (++pl_.tau_plan_ == 0) {
+      for (auto& e : pl_.tau_) e.checked = 0;
+      pl_.tau_plan_ = 1;
+    }
+  }
+
+  const double* tau(int32_t id) {
+    Planner::TauEntry& e = pl_.tau_[id];
+    if (e.checked == pl_.tau_plan_) return e.tau;
+    const Vec3 p = position(id);
+    if (e.stamp != pl_.tau_stamp_ || e.pos[0] != p.x() || e.pos[1] != p.y() || e.pos[2] != p.z()) {
+      const Vec4 t = tau_space_.at(p);
+      for (int k = 0; k < 4; ++k) e.tau[k] = t[k];
+      e.pos[0] = p.x(), e.pos[1] = p.y(), e.pos[2] = p.z();
+      e.stamp = pl_.tau_stamp_;
+    }
+    e.checked = pl_.tau_plan_;
+    return e.tau;
   }
 
   // O(i, j) of the paper: how much the targets are hidden from the sphere holding the arc.
@@ -139,23 +193,24 @@ class FramingSearch {
     return 1.0 - 0.5 * (in_.map.visibility(sphere, ta_) + in_.map.visibility(sphere, tb_));
   }
 
-  double arc(int32_t i, int32_t j, int32_t sphere, double metres) {
-    const double w = 1.0 + req_.occlusion_weight * occlusion(sphere);
-    if (req_.metric == Metric::Euclidean) return w * metres;
-    return w * tau_space_.distance(tau(i), tau(j));
-  }
-
   double heuristic(int32_t v) {
     if (req_.metric == Metric::Euclidean) return (position(v) - req_.goal).norm();
     const double d = tau_space_.distance(tau(v), tau_goal_);
     return std::isfinite(d) ? d : 0.0;
   }
 
+  // Arc from the node being expanded (cost g_u_, coordinates tau_i) to j: L = w D with
+  // w = 1 + w_o O in [1, 2] and D = D_tau or metres.
   template <typename Relax>
-  void relax_arc(Relax& relax, int32_t i, int32_t j, int32_t sphere, double metres) {
+  void relax_arc(Relax& relax, const double* tau_i, int32_t j, int32_t sphere, double metres) {
     // The heuristic is consistent, so a closed node never improves: skip its tau evaluation.
     if (pl_.ws_.closed(j)) return;
-    const double c = arc(i, j, sphere, metres);
+    const double d = req_.metric == Metric::Euclidean ? metres : tau_space_.distance(tau_i, tau(j));
+    // w >= 1, so fl(w d) >= d and g_u + d bounds the new cost from below (exactly, in floating
+    // point too): when even that does not improve j, skip the occlusion lookup (a random byte
+    // of the n x n visibility matrix).
+    if (!pl_.ws_.improves(j, g_u_ + d)) return;
+    const double c = (1.0 + req_.occlusion_weight * occlusion(sphere)) * d;
     if (std::isfinite(c)) relax(j, c);
   }
 
@@ -163,17 +218,19 @@ class FramingSearch {
   void expand(int32_t u, Relax& relax) {
     const auto& map = in_.map;
     const int32_t goal = n_ + 1;
+    const double* tu = req_.metric == Metric::Tau ? tau(u) : nullptr;
+    g_u_ = pl_.ws_.g(u);
     if (u == n_) {
-      for (const Link& l : start_.links) relax_arc(relax, u, l.node, l.sphere >= 0 ? l.sphere : start_.occlusion_sphere, l.length);
-      if (direct_) relax_arc(relax, u, goal, start_.spheres.front(), (req_.goal - req_.start).norm());
+      for (const Link& l : start_.links) relax_arc(relax, tu, l.node, l.sphere >= 0 ? l.sphere : start_.occlusion_sphere, l.length);
+      if (direct_) relax_arc(relax, tu, goal, start_.spheres.front(), (req_.goal - req_.start).norm());
       return;
     }
     const auto& obstacles = in_.scene.obstacles();
     for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
-      if (in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e)) relax_arc(relax, u, e->to, e->sphere, e->length);
+      if (in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e)) relax_arc(relax, tu, e->to, e->sphere, e->length);
     if (pl_.goal_mark_[u] == pl_.goal_stamp_) {
       const int32_t s = pl_.goal_link_sphere_[u];
-      relax_arc(relax, u, goal, s >= 0 ? s : goal_.occlusion_sphere, pl_.goal_link_[u]);
+      relax_arc(relax, tu, goal, s >= 0 ? s : goal_.occlusion_sphere, pl_.goal_link_[u]);
     }
   }
 
@@ -185,7 +242,8 @@ class FramingSearch {
   int32_t ta_ = -1, tb_ = -1;
   Endpoint start_, goal_;
   bool direct_ = false;
-  Vec4 tau_goal_ = Vec4::Zero();
+  double g_u_ = 0;
+  double tau_goal_[4] = {0, 0, 0, 0};
 };
 
 void check_request(const FramingRequest& r) {

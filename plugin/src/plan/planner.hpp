@@ -2,6 +2,7 @@
 // Framing-mode (paper 6.1) and sketch-mode (paper 6.2) planning on the sphere roadmap, and
 // the Euclidean shortest path of Oskam et al. for comparison. A Planner owns the search
 // workspaces so repeated plans allocate nothing; one planner serves one thread at a time.
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -55,9 +56,25 @@ class Planner {
 
  private:
   SearchSpace ws_;
-  std::vector<Eigen::Vector4d> tau_;
-  std::vector<uint32_t> tau_mark_;
+  // tau-space coordinates (alpha, phi, theta, z) of graph nodes, kept across plans: an entry
+  // is valid while tau_stamp_ is unchanged (same targets as when it was computed) and the node
+  // is still at the position it was computed for (so a new roadmap, or start and goal moving,
+  // never reuses a stale one). The position is checked once per plan (checked == tau_plan_).
+  // One cache line per node.
+  struct alignas(64) TauEntry {
+    double tau[4];
+    double pos[3];
+    uint32_t stamp;
+    uint32_t checked;
+  };
+  // What the coordinates depend on besides the position: target count, A, B (or A and its
+  // yaw) and d_S, compared bit for bit.
+  using TauKey = std::array<double, 9>;
+  std::vector<TauEntry> tau_;
+  TauKey tau_key_{};
+  bool tau_key_set_ = false;
   uint32_t tau_stamp_ = 0;
+  uint32_t tau_plan_ = 0;
   std::vector<uint32_t> goal_mark_;
   std::vector<double> goal_link_;
   std::vector<int32_t> goal_link_sphere_;

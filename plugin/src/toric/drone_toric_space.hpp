@@ -57,4 +57,30 @@ Vec2 region_interval(Region r);
 // Safety-surface types used near A and near B on the surface of angle alpha.
 std::pair<SafetyType, SafetyType> safety_types(const TwoTargets& t, double alpha);
 
+// The two-target conversions with the frame of A, B (axis, horizontal reference, separation,
+// max_alpha) prepared once, for callers converting many positions against the same targets
+// (the framing planner's tau-space). world_to_dts / dts_to_world delegate to it, so results
+// are identical. to_dts solves alpha in closed form (the toric angle APB, or the curvature of
+// the replacement arc through the point) after deciding which part of the surface the point
+// is on; only points on no surface or within rounding of a junction take the slow solve
+// (docs/toric.md, "world -> DTS").
+class DtsFrame {
+ public:
+  // Validates t: Error(InvalidArgument) for non-finite targets or d_s <= 0, Error(Degenerate)
+  // for coincident targets.
+  explicit DtsFrame(const TwoTargets& t);
+  DtsCoord to_dts(const Vec3& p) const;        // throws InvalidArgument for a non-finite p
+  Vec3 to_world(const DtsCoord& c) const;      // same contract as dts_to_world
+  const TwoTargets& targets() const { return t_; }
+  double separation() const { return d_; }
+  double max_alpha() const { return hi_; }
+
+ private:
+  double solve_alpha_slow(const Vec3& p, double omega, double rho, double x, double y) const;
+
+  TwoTargets t_;
+  Vec3 u_, e1_, e2_;  // section frame (origin t_.a), as toric::section_frame
+  double d_ = 0, hi_ = 0;
+};
+
 }  // namespace dronecine::toric

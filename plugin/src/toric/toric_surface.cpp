@@ -50,9 +50,11 @@ double beta_of(double phi, double theta) {
   return theta >= 0 ? b : kPi - b;
 }
 
-TwoTargetSurface::TwoTargetSurface(const TwoTargets& t, double alpha) : frame_(section_frame(t)) {
+TwoTargetSurface::TwoTargetSurface(const TwoTargets& t, double alpha) : TwoTargetSurface(section_frame(t), t.d_s, alpha) {}
+
+TwoTargetSurface::TwoTargetSurface(const SectionFrame& f, double d_s, double alpha) : frame_(f) {
   d_ = frame_.separation;
-  ds_ = t.d_s;
+  ds_ = d_s;
   const double hi = max_alpha(d_, ds_);
   if (!std::isfinite(alpha) || alpha < kMinAlpha || alpha > hi * (1 + kAlphaSlack))
     fail(Status::InvalidArgument, "alpha must be in [", kMinAlpha, ", ", hi, "] radians for targets ", d_,

@@ -42,6 +42,8 @@ class TwoTargetSurface {
  public:
   // Throws InvalidArgument unless alpha is in [kMinAlpha, max_alpha(t)].
   TwoTargetSurface(const TwoTargets& t, double alpha);
+  // The same surface from an already validated frame (section_frame(t)) and d_S = t.d_s.
+  TwoTargetSurface(const SectionFrame& f, double d_s, double alpha);
 
   double alpha() const { return alpha_; }
   double separation() const { return d_; }
@@ -91,6 +93,10 @@ TwoTargets closest_convex(const TwoTargets& t, double alpha);
 // True if p lies on a Drone Toric surface (round trip within tol metres): not within d_S of a
 // target, not inside the max_alpha sphere about M, not on the axis beyond the safety points.
 bool in_dts(const TwoTargets& t, const Vec3& p, double tol = 1e-6);
+
+// The original per-call world -> DTS solve (both closed-form alpha candidates checked on
+// freshly built surfaces, then bisection): the oracle DtsFrame::to_dts is tested against.
+DtsCoord reference_world_to_dts(const TwoTargets& t, const Vec3& p);
 bool in_dts(const OneTarget& t, const Vec3& p, double tol = 1e-6);
 
 }  // namespace dronecine::toric
