@@ -152,8 +152,11 @@ class SketchSearch {
   // The inserted goal only exists at the last sketch index; when it exists the search ends
   // there, so an exact request ends exactly at the sketch's last point.
   int64_t goal_state() const { return static_cast<int64_t>(n_ + 1) * m_ + (m_ - 1); }
+  // Successors advance the sketch index strictly (paper: m_s > m_b), the goal included: a
+  // node already at the last index cannot be followed by the goal.
   template <typename Relax>
   void window_goal(Relax& relax, int64_t mb) {
+    if (mb >= m_ - 1) return;
     relax(goal_state(), (m_ - 1 - mb) * (s_.back() - goal_.p).norm());
   }
 
