@@ -49,7 +49,9 @@ TEST(FramingInstance, CentreAndCornersLieInTheRegion) {
     EXPECT_TRUE(inst.contains(inst.centre())) << f.name;
     for (const auto& c : inst.corners()) {
       const double da = std::min((c - actors()[0].position).norm(), (c - actors()[1].position).norm());
-      if (f.target_count == 2) EXPECT_GE(da, 1.0 - 1e-9) << f.name << ": DTS keeps the safety distance";
+      if (f.target_count == 2) {
+        EXPECT_GE(da, 1.0 - 1e-9) << f.name << ": DTS keeps the safety distance";
+      }
     }
   }
 }
@@ -91,9 +93,13 @@ TEST(FramingInstance, QuickClassificationAgreesWithTheFullDichotomy) {
       const auto full = classify(inst, fr, 1e-3, false);
       ++compared;
       quick_answers += quick.inside_fraction == 0.0 || quick.inside_fraction == 1.0;
-      if (quick.visibility == Visibility::Partial) EXPECT_NEAR(quick.inside_fraction, full.inside_fraction, 1e-12);
+      if (quick.visibility == Visibility::Partial) {
+        EXPECT_NEAR(quick.inside_fraction, full.inside_fraction, 1e-12);
+      }
       // The quick test may only say Full or NotVisible when the dichotomy agrees.
-      if (quick.visibility != Visibility::Partial) EXPECT_EQ(quick.visibility, full.visibility) << f.name;
+      if (quick.visibility != Visibility::Partial) {
+        EXPECT_EQ(quick.visibility, full.visibility) << f.name;
+      }
     }
   }
   EXPECT_GT(compared, 600);
@@ -171,7 +177,9 @@ TEST(Coordination, SlaveInTheMastersShotIsRepairedAlone) {
   const auto rep = local_repair(p, before);
   for (const auto& c : p.conflicts(rep.result.assignment)) EXPECT_FALSE(c.hard);
   EXPECT_NE(rep.result.assignment[1], before[1]) << "the slave in the shot moves";
-  if (slave2_clear && rep.repaired.size() == 1) EXPECT_EQ(rep.result.assignment[2], before[2]) << "the other stays";
+  if (slave2_clear && rep.repaired.size() == 1) {
+    EXPECT_EQ(rep.result.assignment[2], before[2]) << "the other stays";
+  }
   EXPECT_EQ(rep.repaired.front(), 1);
 }
 

@@ -329,9 +329,10 @@ TEST(Dynamic, CallerRegionIsAvoided) {
   w.tags.set_regions({box});
   EXPECT_FALSE(check_path(w.in(), path).valid);
   const Path again = w.planner.plan_framing(w.in(), r);
-  if (again.found())
+  if (again.found()) {
     for (size_t i = 0; i + 1 < again.points.size(); ++i)
       EXPECT_FALSE(roadmap::segment_touches_region(box, again.points[i], again.points[i + 1], w.map.params().drone_radius - 1e-6));
+  }
   w.tags.set_regions({});
   EXPECT_TRUE(check_path(w.in(), path).valid);
 }
