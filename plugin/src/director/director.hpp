@@ -42,7 +42,9 @@ struct DirectorSettings {
   double fallback_grace = 2.0;
   // Coordination is redone when a target, the master (metres, radians) or the set of drones
   // changed by more than this since the last assignment; below it the assignment stands.
-  double coordination_tolerance = 0.02;
+  // 0.1 m is a seventh of replan_distance and 0.1 rad well inside the 12-degree frustum margin,
+  // so no decision the coordinator makes can change in between.
+  double coordination_tolerance = 0.1;
 };
 
 // What a step reads besides the drones: the static scene with its obstacles, and the
