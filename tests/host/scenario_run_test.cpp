@@ -1,6 +1,7 @@
 // Whole scenario runs through the public C ABI, as the host flies them: tracking precision,
 // determinism, replanning around an obstacle that moves onto the path, and multi-drone runs
-// with no hard conflict, each checked here independently of the planner and coordinator.
+// with no hard conflict at any frame (no slave in the master's shot, no two drones touching),
+// each checked here independently of the planner and coordinator.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -125,16 +126,14 @@ TEST(ScenarioRun, ReplansAroundAnObstacleThatMovesOntoThePath) {
 
 class MultiDrone : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(MultiDrone, NoHardConflictOnceSettled) {
+TEST_P(MultiDrone, NoHardConflictAtAnyFrame) {
   const Scenario sc = sample(GetParam(), std::string("multi_") + GetParam());
   Context ctx;
   ScenarioRun run(ctx, sc, true);
-  const double settle = 6.0, switch_t = 10.0, switch_settle = 5.0;
   int checked = 0, in_shot = 0, too_close = 0;
   double min_pair = INFINITY;
   while (!run.finished()) {
     run.tick();
-    const double t = run.time();
     auto& drones = run.drones();
     // Pairwise distance is a hard constraint at every tick, transit included.
     for (size_t i = 0; i < drones.size(); ++i)
@@ -143,8 +142,6 @@ TEST_P(MultiDrone, NoHardConflictOnceSettled) {
         min_pair = std::min(min_pair, dd);
         too_close += dd < drones[i].settings.radius + drones[j].settings.radius;
       }
-    const bool settled = t > settle && !(t > switch_t && t < switch_t + switch_settle);
-    if (!settled) continue;
     int master = -1;
     for (size_t i = 0; i < drones.size(); ++i)
       if (drones[i].samples.back().out.role == DC_ROLE_MASTER) master = static_cast<int>(i);
