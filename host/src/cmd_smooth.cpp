@@ -40,7 +40,7 @@ KeyPoints load_json(std::ifstream& in, const std::string& path) {
   if (!j.contains("points") || !j["points"].is_array()) throw HostError("'" + path + "' needs a \"points\" array");
   for (const auto& p : j["points"]) {
     k.points.push_back(json_vec3(p.at("p"), "\"p\""));
-    dc_portal portal{k.points.back(), {1, 0, 0}, 0};
+    dc_portal portal{k.points.back(), {1, 0, 0}, 0, -1, -1};
     if (p.contains("normal")) portal.normal = json_vec3(p["normal"], "\"normal\""), k.has_portals = true;
     portal.radius = p.value("radius", 0.0);
     k.portals.push_back(portal);
@@ -61,7 +61,7 @@ KeyPoints load_csv(std::ifstream& in, const std::string& path) {
     if (!fields.eof() || (v.size() != 3 && v.size() != 7))
       throw HostError(path + ":" + std::to_string(number) + ": expected x,y,z or x,y,z,nx,ny,nz,radius");
     k.points.push_back({v[0], v[1], v[2]});
-    dc_portal portal{k.points.back(), {1, 0, 0}, 0};
+    dc_portal portal{k.points.back(), {1, 0, 0}, 0, -1, -1};
     if (v.size() == 7) portal.normal = {v[3], v[4], v[5]}, portal.radius = v[6], k.has_portals = true;
     k.portals.push_back(portal);
   }

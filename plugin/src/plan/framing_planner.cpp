@@ -158,7 +158,7 @@ class FramingSearch {
     else
       key[7] = req_.target_yaw;
     const bool same = pl_.tau_key_set_ && std::memcmp(key.data(), pl_.tau_key_.data(), sizeof(key)) == 0;
-    if (pl_.tau_.size() < total) pl_.tau_.resize(total, Planner::TauEntry{{0, 0, 0, 0}, {0, 0, 0}, 0, 0});
+    if (pl_.tau_.size() < total) pl_.tau_.resize(total, Planner::TauEntry{});
     if (!same) {
       pl_.tau_key_ = key;
       pl_.tau_key_set_ = true;
