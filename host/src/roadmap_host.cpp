@@ -60,7 +60,7 @@ void prepare_roadmap(const Context& ctx, const RoadmapOptions& o) {
   rs.drone_radius = o.drone_radius;
   rs.threads = o.threads;
   const std::string cache = o.cache.empty() ? o.scene + ".dcrm" : o.cache;
-  Bar bar{o.quiet};
+  Bar bar{o.quiet, -1, {}};
   ctx.check(dc_roadmap_build(ctx.get(), &rs, cache == "none" ? nullptr : cache.c_str(), draw_bar, &bar),
             "building the roadmap");
   const char* msg = nullptr;
