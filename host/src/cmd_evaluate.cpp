@@ -15,29 +15,6 @@
 namespace host {
 namespace {
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
-  return out;
-}
-
-dc_vec2 parse_vec2(const std::string& text, const std::string& option) {
-  double x, y;
-  char comma, rest;
-  std::istringstream in(text);
-  if (!(in >> x >> comma >> y) || comma != ',' || (in >> rest) || !std::isfinite(x) || !std::isfinite(y))
-    throw HostError(option + ": expected X,Y but got '" + text + "'");
-  return {x, y};
-}
-
-template <typename T, typename F>
-void parse_pair(const std::string& text, const std::string& option, F parse, T* out) {
-  const auto parts = split(text, ';');
-  if (parts.size() != 2) throw HostError(option + ": expected two entries separated by ';', got '" + text + "'");
-  out[0] = parse(parts[0], option);
-  out[1] = parse(parts[1], option);
-}
 
 dc_dts_coord parse_dts(const std::string& text, const std::string& option) {
   const dc_vec3 v = parse_vec3(text, option);
@@ -107,8 +84,12 @@ void repeat_over_seeds(const Opts& o, const EvalResult& first) {
 }
 
 int run(Opts& o) {
-  parse_pair<dc_vec3>(o.actors, "--actors", parse_vec3, o.e.actors);
-  parse_pair<dc_vec2>(o.screen, "--screen", parse_vec2, o.e.screen);
+  const auto actors = parse_pair<dc_vec3>(o.actors, "--actors", parse_vec3);
+  o.e.actors[0] = actors[0];
+  o.e.actors[1] = actors[1];
+  const auto screen = parse_pair<dc_vec2>(o.screen, "--screen", parse_vec2);
+  o.e.screen[0] = screen[0];
+  o.e.screen[1] = screen[1];
   o.e.start_dts = parse_dts(o.start, "--start-dts");
   o.e.goal_dts = parse_dts(o.goal, "--goal-dts");
   Context ctx;

@@ -12,29 +12,6 @@
 namespace host {
 namespace {
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
-  return out;
-}
-
-dc_vec2 parse_vec2(const std::string& text, const std::string& option) {
-  double x, y;
-  char comma, rest;
-  std::istringstream in(text);
-  if (!(in >> x >> comma >> y) || comma != ',' || (in >> rest) || !std::isfinite(x) || !std::isfinite(y))
-    throw HostError(option + ": expected X,Y but got '" + text + "'");
-  return {x, y};
-}
-
-template <typename T, typename F>
-std::vector<T> parse_pair(const std::string& text, const std::string& option, F parse) {
-  const auto parts = split(text, ';');
-  if (parts.size() != 2) throw HostError(option + ": expected two entries separated by ';', got '" + text + "'");
-  return {parse(parts[0], option), parse(parts[1], option)};
-}
-
 struct Opts {
   std::string scene, targets = "6,5,1.6;8.5,6,1.6", screen = "-0.33,0.1;0.33,0.1", out = "shot.png";
   double phi = 0.0, theta = 0.5, safety = 1.0, fov = 70, tilt_min = -90, tilt_max = 90;

@@ -41,6 +41,23 @@ dc_vec3 parse_vec3(const std::string& text, const std::string& option) {
   return {v[0], v[1], v[2]};
 }
 
+dc_vec2 parse_vec2(const std::string& text, const std::string& option) {
+  double x, y;
+  char comma, rest;
+  std::istringstream in(text);
+  if (!(in >> x >> comma >> y) || comma != ',' || (in >> rest) || !std::isfinite(x) || !std::isfinite(y))
+    throw HostError(option + ": expected X,Y but got '" + text + "'");
+  return {x, y};
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 void load_scene(const Context& ctx, const std::string& path, int up_axis) {
   dc_scene_settings s = dc_default_scene_settings();
   if (up_axis < 0) {

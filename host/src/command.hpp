@@ -3,6 +3,7 @@
 // never touches main.cpp.
 #include <CLI/CLI.hpp>
 
+#include <array>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -46,8 +47,18 @@ class Context {
   dc_context* ctx_ = nullptr;
 };
 
-// "x,y,z" -> vec3; throws HostError naming the option.
+// "x,y,z" -> vec3, "x,y" -> vec2; throw HostError naming the option.
 dc_vec3 parse_vec3(const std::string& text, const std::string& option);
+dc_vec2 parse_vec2(const std::string& text, const std::string& option);
+// Splits on sep, dropping empty parts.
+std::vector<std::string> split(const std::string& s, char sep);
+// "A;B" -> two values parsed by parse(text, option); anything else is a HostError.
+template <typename T, typename F>
+std::array<T, 2> parse_pair(const std::string& text, const std::string& option, F parse) {
+  const auto parts = split(text, ';');
+  if (parts.size() != 2) throw HostError(option + ": expected two entries separated by ';', got '" + text + "'");
+  return {parse(parts[0], option), parse(parts[1], option)};
+}
 
 // Loads a scene file with the up axis guessed from the extension (.gltf/.glb/.fbx: Y up).
 void load_scene(const Context& ctx, const std::string& path, int up_axis = -1);
