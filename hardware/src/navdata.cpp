@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cstring>
+#include "wire.hpp"
 
 namespace dronecine::hw::navdata {
 
@@ -10,19 +11,8 @@ static_assert(std::endian::native == std::endian::little,
 
 namespace {
 
-template <class T>
-void put(std::vector<uint8_t>& out, T v) {
-  const auto at = out.size();
-  out.resize(at + sizeof v);
-  std::memcpy(out.data() + at, &v, sizeof v);
-}
-
-template <class T>
-T get(const uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+using wire::get;
+using wire::put;
 
 void put_demo(std::vector<uint8_t>& out, const Demo& d) {
   const auto start = out.size();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include "wire.hpp"
 
 namespace dronecine::hw {
 
@@ -13,19 +14,8 @@ namespace {
 // record is garbage, not rounding.
 constexpr double kQuaternionNormTolerance = 1e-3;
 
-template <class T>
-void put(std::vector<uint8_t>& out, T v) {
-  const auto at = out.size();
-  out.resize(at + sizeof v);
-  std::memcpy(out.data() + at, &v, sizeof v);
-}
-
-template <class T>
-T get(const uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+using wire::get;
+using wire::put;
 
 }  // namespace
 
