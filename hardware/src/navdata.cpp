@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cstring>
+
 #include "wire.hpp"
 
 namespace dronecine::hw::navdata {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+
 #include "wire.hpp"
 
 namespace dronecine::hw {
