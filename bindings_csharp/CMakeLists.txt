@@ -21,6 +21,12 @@ add_custom_command(OUTPUT ${DC_CS_EXE}
   DEPENDS ${DC_CS_TESTS} ${DC_CS_DLL} COMMENT "mcs DroneCineSmoke.exe")
 add_custom_target(csharp ALL DEPENDS ${DC_CS_EXE} dronecine)
 add_test(NAME csharp_smoke COMMAND ${MONO} --debug ${DC_CS_EXE} ${CMAKE_SOURCE_DIR}/samples)
-set_tests_properties(csharp_smoke PROPERTIES
-  ENVIRONMENT "LD_LIBRARY_PATH=${CMAKE_BINARY_DIR}/lib;MONO_ENV_OPTIONS="
-  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/csharp)
+set(DC_CS_ENV "LD_LIBRARY_PATH=${CMAKE_BINARY_DIR}/lib;MONO_ENV_OPTIONS=")
+if(DC_SANITIZE)
+  # mono is not instrumented: the sanitizer runtimes must come first, and mono's own SIGSEGV
+  # handling (null checks) must stay mono's.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE _ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND DC_CS_ENV "LD_PRELOAD=${_asan}:${_ubsan}" "ASAN_OPTIONS=detect_leaks=0:handle_segv=0:allow_user_segv_handler=1")
+endif()
+set_tests_properties(csharp_smoke PROPERTIES ENVIRONMENT "${DC_CS_ENV}" WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/csharp)

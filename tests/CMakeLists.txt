@@ -37,7 +37,7 @@ endif()
 # The install test: install into a scratch prefix, then build samples/minimal.c against it
 # with find_package(dronecine), and run it.
 add_test(NAME install_package
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DSANITIZE=${DC_SANITIZE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install_package PROPERTIES TIMEOUT 300)
 

@@ -8,7 +8,12 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefi
 if(rc)
   message(FATAL_ERROR "cmake --install failed (${rc})")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${work}
+# A sanitized library needs a sanitized program around it (the runtime must load first).
+set(consumer_flags)
+if(SANITIZE)
+  set(consumer_flags -DCMAKE_C_FLAGS=-fsanitize=address,undefined -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined)
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/install/consumer -B ${work} ${consumer_flags}
   -DCMAKE_PREFIX_PATH=${prefix} -DMINIMAL_C=${SOURCE_DIR}/samples/minimal.c
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc)
