@@ -1,5 +1,7 @@
 #include "run_loop.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,7 +96,7 @@ void ScenarioRun::load_roadmap(bool quiet) {
   struct Progress {
     bool quiet;
     int last = -1;
-  } progress{quiet};
+  } progress{quiet || !::isatty(STDERR_FILENO)};  // a log file gets the summary line only
   auto cb = [](double f, const char* phase, void* user) -> int32_t {
     auto* p = static_cast<Progress*>(user);
     const int pc = static_cast<int>(f * 100);
@@ -108,7 +110,7 @@ void ScenarioRun::load_roadmap(bool quiet) {
   const auto t0 = std::chrono::steady_clock::now();
   ctx_.check(dc_roadmap_build(ctx_.get(), &rs, cache.c_str(), cb, &progress), "building the roadmap");
   roadmap_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!quiet) std::fprintf(stderr, "\n");
+  if (!progress.quiet) std::fprintf(stderr, "\n");
   const char* msg = nullptr;
   ctx_.check(dc_roadmap_cache_message(ctx_.get(), &msg), "dc_roadmap_cache_message");
   roadmap_summary_ = msg ? msg : "";
