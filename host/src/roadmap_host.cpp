@@ -1,5 +1,7 @@
 #include "roadmap_host.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 
 namespace host {
@@ -60,12 +62,18 @@ void prepare_roadmap(const Context& ctx, const RoadmapOptions& o) {
   rs.drone_radius = o.drone_radius;
   rs.threads = o.threads;
   const std::string cache = o.cache.empty() ? o.scene + ".dcrm" : o.cache;
-  Bar bar{o.quiet, -1, {}};
-  ctx.check(dc_roadmap_build(ctx.get(), &rs, cache == "none" ? nullptr : cache.c_str(), draw_bar, &bar),
+  const std::string msg = build_roadmap(ctx, rs, cache == "none" ? "" : cache, o.quiet);
+  if (!o.quiet) std::fprintf(stderr, "%s\n", msg.c_str());
+}
+
+std::string build_roadmap(const Context& ctx, const dc_roadmap_settings& settings, const std::string& cache, bool quiet) {
+  // A log file gets no bar, only the caller's summary line.
+  Bar bar{quiet || !::isatty(STDERR_FILENO), -1, {}};
+  ctx.check(dc_roadmap_build(ctx.get(), &settings, cache.empty() ? nullptr : cache.c_str(), draw_bar, &bar),
             "building the roadmap");
   const char* msg = nullptr;
   ctx.check(dc_roadmap_cache_message(ctx.get(), &msg), "dc_roadmap_cache_message");
-  if (!o.quiet) std::fprintf(stderr, "%s\n", msg);
+  return msg ? msg : "";
 }
 
 std::vector<dc_sphere> roadmap_spheres(const Context& ctx) {

@@ -22,6 +22,9 @@ struct RoadmapOptions {
 void add_roadmap_options(CLI::App& app, RoadmapOptions& o);
 // Loads the scene (floor at floor_z), builds or loads the roadmap, prints the cache message.
 void prepare_roadmap(const Context& ctx, const RoadmapOptions& o);
+// Builds or loads the loaded scene's roadmap (cache: a path, or empty for none) with a
+// progress bar on a terminal; returns the cache message.
+std::string build_roadmap(const Context& ctx, const dc_roadmap_settings& settings, const std::string& cache, bool quiet);
 
 std::vector<dc_sphere> roadmap_spheres(const Context& ctx);
 std::vector<dc_portal> roadmap_nodes(const Context& ctx);

@@ -1,6 +1,6 @@
 #include "run_loop.hpp"
 
-#include <unistd.h>
+#include "roadmap_host.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -93,27 +93,9 @@ void ScenarioRun::load_roadmap(bool quiet) {
   rs.coverage_samples = r.value("coverage_samples", rs.coverage_samples);
   const std::string scene_file = sc_.resolve(sc_.doc["scene"]["file"].get<std::string>());
   const std::string cache = r.contains("cache") ? sc_.resolve(r["cache"].get<std::string>()) : scene_file + ".dcrm";
-  struct Progress {
-    bool quiet;
-    int last = -1;
-  } progress{quiet || !::isatty(STDERR_FILENO)};  // a log file gets the summary line only
-  auto cb = [](double f, const char* phase, void* user) -> int32_t {
-    auto* p = static_cast<Progress*>(user);
-    const int pc = static_cast<int>(f * 100);
-    if (!p->quiet && pc / 10 != p->last / 10) {
-      std::fprintf(stderr, "\r  roadmap    %-10s %3d%%", phase, pc);
-      std::fflush(stderr);
-    }
-    p->last = pc;
-    return 0;
-  };
   const auto t0 = std::chrono::steady_clock::now();
-  ctx_.check(dc_roadmap_build(ctx_.get(), &rs, cache.c_str(), cb, &progress), "building the roadmap");
+  roadmap_summary_ = build_roadmap(ctx_, rs, cache, quiet);
   roadmap_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (!progress.quiet) std::fprintf(stderr, "\n");
-  const char* msg = nullptr;
-  ctx_.check(dc_roadmap_cache_message(ctx_.get(), &msg), "dc_roadmap_cache_message");
-  roadmap_summary_ = msg ? msg : "";
 }
 
 void ScenarioRun::load_targets() {
