@@ -85,6 +85,8 @@ class FramingSearch {
       : pl_(pl), in_(in), req_(req), n_(in.map.node_count()), tau_space_(req, in.scene, in.map.params().drone_radius) {
     ta_ = in.map.nearest_sphere(req.target_a);
     tb_ = req.target_count == 2 ? in.map.nearest_sphere(req.target_b) : ta_;
+    if (ta_ >= 0) vis_a_ = in.map.visibility_row(ta_);
+    if (tb_ >= 0) vis_b_ = in.map.visibility_row(tb_);
   }
 
   Path run() {
@@ -146,8 +148,8 @@ class FramingSearch {
     return id == n_ ? req_.start : id == n_ + 1 ? req_.goal : in_.map.portals()[id].centre;
   }
 
-  // The cached coordinates survive this plan when the next one has the same targets; a change
-  // of targets invalidates every entry (entries also carry their position, see planner.hpp).
+  // The cached coordinates survive this plan when the next one has the same targets and
+  // roadmap; anything else invalidates every entry.
   void prepare_tau_cache(size_t total) {
     Planner::TauKey key{};
     key[0] = req_.target_count;
@@ -157,40 +159,41 @@ class FramingSearch {
       key[4] = req_.target_b.x(), key[5] = req_.target_b.y(), key[6] = req_.target_b.z();
     else
       key[7] = req_.target_yaw;
+    const uint64_t instance = in_.map.instance();
+    std::memcpy(&key[9], &instance, sizeof(instance));
     const bool same = pl_.tau_key_set_ && std::memcmp(key.data(), pl_.tau_key_.data(), sizeof(key)) == 0;
-    if (pl_.tau_.size() < total) pl_.tau_.resize(total, Planner::TauEntry{});
+    if (pl_.tau_.size() < total) {
+      pl_.tau_.resize(total);
+      pl_.tau_valid_.resize(total, 0);
+    }
     if (!same) {
       pl_.tau_key_ = key;
       pl_.tau_key_set_ = true;
       if (++pl_.tau_stamp_ == 0) {
-        for (auto& e : pl_.tau_) e.stamp = 0;
+        std::fill(pl_.tau_valid_.begin(), pl_.tau_valid_.end(), 0);
         pl_.tau_stamp_ = 1;
       }
     }
-    if (++pl_.tau_plan_ == 0) {
-      for (auto& e : pl_.tau_) e.checked = 0;
-      pl_.tau_plan_ = 1;
-    }
+    for (int32_t id : {n_, n_ + 1}) compute_tau(id);
   }
 
+  void compute_tau(int32_t id) {
+    const Vec4 t = tau_space_.at(position(id));
+    for (int k = 0; k < 4; ++k) pl_.tau_[id].tau[k] = t[k];
+    pl_.tau_valid_[id] = pl_.tau_stamp_;
+  }
+
+  // A state seen in this plan had its coordinates validated when it was first relaxed.
   const double* tau(int32_t id) {
-    Planner::TauEntry& e = pl_.tau_[id];
-    if (e.checked == pl_.tau_plan_) return e.tau;
-    const Vec3 p = position(id);
-    if (e.stamp != pl_.tau_stamp_ || e.pos[0] != p.x() || e.pos[1] != p.y() || e.pos[2] != p.z()) {
-      const Vec4 t = tau_space_.at(p);
-      for (int k = 0; k < 4; ++k) e.tau[k] = t[k];
-      e.pos[0] = p.x(), e.pos[1] = p.y(), e.pos[2] = p.z();
-      e.stamp = pl_.tau_stamp_;
-    }
-    e.checked = pl_.tau_plan_;
-    return e.tau;
+    if (!pl_.ws_.seen(id) && pl_.tau_valid_[id] != pl_.tau_stamp_) compute_tau(id);
+    return pl_.tau_[id].tau;
   }
 
   // O(i, j) of the paper: how much the targets are hidden from the sphere holding the arc.
+  // Reads the targets' rows (two contiguous rows stay in cache; a column would miss per arc).
   double occlusion(int32_t sphere) const {
-    if (sphere < 0) return 1.0;
-    return 1.0 - 0.5 * (in_.map.visibility(sphere, ta_) + in_.map.visibility(sphere, tb_));
+    if (sphere < 0 || !vis_a_ || !vis_b_) return 1.0;
+    return 1.0 - 0.5 * (vis_a_[sphere] / 255.0 + vis_b_[sphere] / 255.0);
   }
 
   double heuristic(int32_t v) {
@@ -240,6 +243,8 @@ class FramingSearch {
   const int32_t n_;
   TauSpace tau_space_;
   int32_t ta_ = -1, tb_ = -1;
+  const uint8_t* vis_a_ = nullptr;
+  const uint8_t* vis_b_ = nullptr;
   Endpoint start_, goal_;
   bool direct_ = false;
   double g_u_ = 0;

@@ -56,25 +56,20 @@ class Planner {
 
  private:
   SearchSpace ws_;
-  // tau-space coordinates (alpha, phi, theta, z) of graph nodes, kept across plans: an entry
-  // is valid while tau_stamp_ is unchanged (same targets as when it was computed) and the node
-  // is still at the position it was computed for (so a new roadmap, or start and goal moving,
-  // never reuses a stale one). The position is checked once per plan (checked == tau_plan_).
-  // One cache line per node.
-  struct alignas(64) TauEntry {
+  // tau-space coordinates (alpha, phi, theta, z) of roadmap nodes, kept across plans: entry i
+  // is valid while tau_valid_[i] == tau_stamp_, and the stamp changes with the targets (count,
+  // A, B or A's yaw, d_S, compared bit for bit) and with the roadmap instance. Start and goal
+  // (the last two entries) are recomputed every plan. Half a cache line per node; the stamps
+  // apart, as they are read only the first time a plan touches a node.
+  struct alignas(32) TauEntry {
     double tau[4];
-    double pos[3];
-    uint32_t stamp;
-    uint32_t checked;
   };
-  // What the coordinates depend on besides the position: target count, A, B (or A and its
-  // yaw) and d_S, compared bit for bit.
-  using TauKey = std::array<double, 9>;
+  using TauKey = std::array<double, 10>;
   std::vector<TauEntry> tau_;
+  std::vector<uint32_t> tau_valid_;
   TauKey tau_key_{};
   bool tau_key_set_ = false;
   uint32_t tau_stamp_ = 0;
-  uint32_t tau_plan_ = 0;
   std::vector<uint32_t> goal_mark_;
   std::vector<double> goal_link_;
   std::vector<int32_t> goal_link_sphere_;

@@ -2,6 +2,7 @@
 #include "roadmap/roadmap.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -12,11 +13,16 @@ namespace {
 
 double grid_cell(const BuildParams& p) { return std::max(0.5, p.max_sphere_radius); }
 
+uint64_t next_instance() {
+  static std::atomic<uint64_t> counter{0};
+  return ++counter;
+}
+
 }  // namespace
 
 Roadmap::Roadmap(const BuildParams& params, uint64_t scene_hash, const geometry::Aabb& bounds,
                  std::vector<Sphere> spheres, std::vector<uint8_t> visibility)
-    : params_(params), scene_hash_(scene_hash), bounds_(bounds), spheres_(std::move(spheres)),
+    : params_(params), instance_(next_instance()), scene_hash_(scene_hash), bounds_(bounds), spheres_(std::move(spheres)),
       visibility_(std::move(visibility)), grid_(bounds, grid_cell(params)) {
   if (visibility_.size() != spheres_.size() * spheres_.size())
     fail(Status::Internal, "roadmap: visibility matrix has ", visibility_.size(), " entries for ", spheres_.size(),

@@ -72,6 +72,9 @@ class Roadmap {
           std::vector<uint8_t> visibility);
 
   const BuildParams& params() const { return params_; }
+  // Distinct for every constructed roadmap (copies share it: same content), so a planner can
+  // tell when its per-node caches belong to another graph. 0 for an empty roadmap.
+  uint64_t instance() const { return instance_; }
   uint64_t scene_hash() const { return scene_hash_; }
   const geometry::Aabb& bounds() const { return bounds_; }
   const std::vector<Sphere>& spheres() const { return spheres_; }
@@ -92,6 +95,9 @@ class Roadmap {
   double visibility(int32_t a, int32_t b) const {
     return visibility_[static_cast<size_t>(a) * spheres_.size() + b] / 255.0;
   }
+  // Row a of the matrix (255 = fully visible): one sphere against all, contiguous. The matrix
+  // is symmetric, so a planner looking up "sphere s sees target sphere t" reads row t.
+  const uint8_t* visibility_row(int32_t a) const { return visibility_.data() + static_cast<size_t>(a) * spheres_.size(); }
   // Spheres whose interior contains p.
   std::vector<int32_t> spheres_containing(const Vec3& p) const;
   // The sphere whose surface is nearest p (inside counts as negative distance); -1 if none.
@@ -102,6 +108,7 @@ class Roadmap {
   void derive_edges();
 
   BuildParams params_;
+  uint64_t instance_ = 0;
   uint64_t scene_hash_ = 0;
   geometry::Aabb bounds_;
   std::vector<Sphere> spheres_;
