@@ -10,6 +10,7 @@
 #include "plan/planner.hpp"
 #include "roadmap/roadmap.hpp"
 #include "scene/scene.hpp"
+#include "toric/drone_toric_space.hpp"
 
 using namespace dronecine;
 using geometry::Vec3;
@@ -25,20 +26,45 @@ struct World {
   roadmap::Tags tags;
   plan::Planner planner;
   std::vector<plan::FramingRequest> framing;
+  std::vector<plan::FramingRequest> viewpoint;
+  std::vector<plan::FramingRequest> viewpoint_same;  // all around the actors of viewpoint[0]
   std::vector<std::vector<Vec3>> sketches;
 };
+
+bool free(const World& w, const Vec3& p) {
+  return !w.map.spheres_containing(p).empty() && !w.scene->sphere_collides(p, w.map.params().drone_radius);
+}
 
 Vec3 free_point(const World& w, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
   const auto& b = w.scene->bounds();
   for (;;) {
     const Vec3 p = b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-    if (!w.map.spheres_containing(p).empty() && !w.scene->sphere_collides(p, w.map.params().drone_radius)) return p;
+    if (free(w, p)) return p;
   }
 }
 
-// Queries like the paper's: a viewpoint change around two actors standing 2 m apart, and
-// sketches of four points across the scene.
+// A viewpoint framing both actors, as a framing's Drone Toric Space position: alpha from a
+// wide two-shot (15 deg, ~8 m away) to a close one (50 deg), any side, camera from slightly
+// below the actors to ~25 deg above.
+bool framing_viewpoint(const World& w, const toric::TwoTargets& t, std::mt19937_64& rng, Vec3& out) {
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int tries = 0; tries < 200; ++tries) {
+    toric::DtsCoord c;
+    c.alpha = (15 + 35 * u(rng)) * geometry::kPi / 180;
+    c.theta = -1 + 2 * u(rng);
+    c.phi = -0.1 + 0.4 * u(rng);
+    out = toric::dts_to_world(t, c);
+    if (free(w, out)) return true;
+  }
+  return false;
+}
+
+// Two query sets per scene. framing: the paper's framing-mode task, a viewpoint change around
+// two actors standing 2 m apart (start and goal both frame them, as when the director moves
+// from one framing to the next). random: start and goal anywhere in the scene, the actors
+// anywhere -- long cross-scene paths, the worst case for the planner. And sketches of four
+// points across the scene.
 void make_queries(World& w) {
   std::mt19937_64 rng(2024);
   for (int i = 0; i < 32; ++i) {
@@ -50,9 +76,17 @@ void make_queries(World& w) {
     r.start = free_point(w, rng);
     r.goal = free_point(w, rng);
     w.framing.push_back(r);
+    plan::FramingRequest v = r;
+    const toric::TwoTargets t{v.target_a, v.target_b, v.safety_distance};
+    if (framing_viewpoint(w, t, rng, v.start) && framing_viewpoint(w, t, rng, v.goal)) w.viewpoint.push_back(v);
     std::vector<Vec3> s;
     for (int k = 0; k < 4; ++k) s.push_back(free_point(w, rng));
     w.sketches.push_back(s);
+  }
+  for (int i = 0; i < 32 && !w.viewpoint.empty(); ++i) {
+    plan::FramingRequest v = w.viewpoint.front();
+    const toric::TwoTargets t{v.target_a, v.target_b, v.safety_distance};
+    if (framing_viewpoint(w, t, rng, v.start) && framing_viewpoint(w, t, rng, v.goal)) w.viewpoint_same.push_back(v);
   }
 }
 
@@ -81,16 +115,22 @@ void counters(benchmark::State& st, const World& w, double nodes, double found, 
   st.SetLabel(kScenes[st.range(0)]);
 }
 
-// same_targets: every query keeps the targets of the first one (only start and goal change),
-// as in the coordinator's tentative plans; the planner then reuses its tau coordinates.
-void BM_Framing(benchmark::State& st, plan::Metric metric, bool same_targets) {
+enum class Queries { Viewpoint, ViewpointSameActors, Random };
+
+// ViewpointSameActors: the actors stay (only start and goal change), as in the coordinator's
+// tentative plans; the planner then reuses its tau coordinates across plans.
+void BM_Framing(benchmark::State& st, plan::Metric metric, Queries set) {
   World& w = world(static_cast<int>(st.range(0)));
+  const auto& queries = set == Queries::Random ? w.framing : set == Queries::Viewpoint ? w.viewpoint : w.viewpoint_same;
+  if (queries.empty()) {
+    st.SkipWithError("no framing viewpoint is free in this scene");
+    return;
+  }
   size_t i = 0;
   double nodes = 0, found = 0, plans = 0, expansions = 0;
   for (auto _ : st) {
-    auto r = w.framing[i++ % w.framing.size()];
+    auto r = queries[i++ % queries.size()];
     r.metric = metric;
-    if (same_targets) r.target_a = w.framing[0].target_a, r.target_b = w.framing[0].target_b;
     const plan::Path p = w.planner.plan_framing({w.map, w.tags, *w.scene}, r);
     benchmark::DoNotOptimize(p.cost);
     plans += 1;
@@ -98,6 +138,7 @@ void BM_Framing(benchmark::State& st, plan::Metric metric, bool same_targets) {
     if (p.found()) found += 1, nodes += static_cast<double>(p.points.size());
   }
   counters(st, w, nodes, found, plans, expansions);
+  st.counters["queries"] = static_cast<double>(queries.size());
 }
 
 void BM_Sketch(benchmark::State& st) {
@@ -122,9 +163,17 @@ void BM_RoadmapBuild(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Framing, tau, plan::Metric::Tau, false)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Framing, euclidean, plan::Metric::Euclidean, false)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Framing, tau_same_targets, plan::Metric::Tau, true)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, tau, plan::Metric::Tau, Queries::Viewpoint)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, euclidean, plan::Metric::Euclidean, Queries::Viewpoint)
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, tau_same_actors, plan::Metric::Tau, Queries::ViewpointSameActors)
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, random_tau, plan::Metric::Tau, Queries::Random)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Framing, random_euclidean, plan::Metric::Euclidean, Queries::Random)
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sketch)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RoadmapBuild)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_MAIN();
