@@ -52,6 +52,14 @@ namespace DroneCine.Smoke
                 var f = ctx.CreateFollower(id, FollowerSettings.Default());
                 var g = ctx.FollowStep(f, 0.1, k[0], 1.0, FollowInput.Speed);
                 Assert.True(g.GoalU > 0 && g.Speed > 0, "goal moves ahead");
+                // A drone already flying takes up the curve at its speed (0.8 + at most 1 m/s^2 * 0.1 s).
+                var flying = FollowerSettings.Default();
+                Assert.True(flying.InitialSpeed == 0, "default initial speed is 0");
+                flying.InitialSpeed = 0.8;
+                var g2 = ctx.FollowStep(ctx.CreateFollower(id, flying), 0.1, k[0], 1.0, FollowInput.Speed);
+                Assert.True(Math.Abs(g2.Speed - 0.9) < 1e-9, "starts from the initial speed, got " + g2.Speed);
+                flying.InitialSpeed = -1;
+                Assert.Throws(Status.InvalidArgument, () => ctx.CreateFollower(id, flying), "negative initial speed");
                 var state = new DroneState { Position = k[0] };
                 var reference = new Reference { Position = new Vec3(k[0].X + 0.5, k[0].Y, k[0].Z) };
                 var cmd = ctx.ControllerStep(ControllerSettings.Default(), state, reference);

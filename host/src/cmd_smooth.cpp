@@ -4,6 +4,7 @@
 // POINTS: key points with optional portal disks, as the roadmap planner gives them.
 //   CSV, one per line: x,y,z[,nx,ny,nz,radius]   (blank lines, '#' comments and a header allowed)
 //   JSON: {"points": [{"p": [x, y, z], "normal": [nx, ny, nz], "radius": r}, ...]}
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -209,17 +210,25 @@ struct FlightStats {
 
 // Flies the simulated quadrotor with dc_controller_step, time-bound (the reference is the
 // curve at the current time) or time-free (a follower's goal at a constant requested speed).
+// initial_speed: time-free only, the drone starts already flying along the curve's start
+// tangent, as when the director hands it a replanned curve.
 FlightStats fly(const Context& ctx, dc_trajectory_id id, const dronecine::sim::QuadrotorParams& params,
-                const dc_controller_settings& cs, double time_free_speed) {
+                const dc_controller_settings& cs, double time_free_speed, double initial_speed) {
   const auto info = info_of(ctx, id);
-  dc_trajectory_sample start{};
+  dc_trajectory_sample start{}, ahead{};
   ctx.check(dc_trajectory_evaluate(ctx.get(), id, 0, &start), "evaluating");
+  // The curve starts at rest, so its direction is that of a point a little way along.
+  ctx.check(dc_trajectory_evaluate(ctx.get(), id, std::min(0.05, info.duration / 100), &ahead), "evaluating");
   dronecine::sim::QuadrotorState init;
   init.position = {start.position.x, start.position.y, start.position.z};
+  const dronecine::sim::Vec3 lead(ahead.position.x - start.position.x, ahead.position.y - start.position.y,
+                  ahead.position.z - start.position.z);
+  if (time_free_speed > 0 && lead.norm() > 0) init.velocity = lead.normalized() * initial_speed;
   dronecine::sim::Quadrotor drone(params, init);
   dc_follower_id follower{};
   if (time_free_speed > 0) {
-    const auto fs = dc_default_follower_settings();
+    auto fs = dc_default_follower_settings();
+    fs.initial_speed = initial_speed;
     ctx.check(dc_follower_create(ctx.get(), id, &fs, &follower), "creating the follower");
   }
   FlightStats f;
@@ -258,7 +267,7 @@ const Register follow_reg{{"follow", "Fly the simulated quadrotor along a smooth
                              struct Opts {
                                std::string points;
                                dc_trajectory_settings s = dc_default_trajectory_settings();
-                               double gusts = 0.05, time_free = 0;
+                               double gusts = 0.05, time_free = 0, initial_speed = 0;
                                uint64_t seed = 1;
                              };
                              auto o = std::make_shared<Opts>();
@@ -266,6 +275,9 @@ const Register follow_reg{{"follow", "Fly the simulated quadrotor along a smooth
                              app.add_option("--gusts", o->gusts, "wind gust standard deviation (m/s^2)");
                              app.add_option("--seed", o->seed, "gust random seed");
                              app.add_option("--time-free", o->time_free, "follow time-free at this speed (m/s) instead of on time");
+                             app.add_option("--initial-speed", o->initial_speed,
+                                            "time-free: the drone starts flying along the curve at this speed (m/s)")
+                                 ->check(CLI::Range(0.0, 100.0));
                              add_limits(app, o->s);
                              return [o] {
                                Context ctx;
@@ -274,7 +286,7 @@ const Register follow_reg{{"follow", "Fly the simulated quadrotor along a smooth
                                auto params = dronecine::sim::params_from(cs);
                                params.gust_stddev = o->gusts;
                                params.seed = o->seed;
-                               const auto f = fly(ctx, id, params, cs, o->time_free);
+                               const auto f = fly(ctx, id, params, cs, o->time_free, o->initial_speed);
                                const auto info = info_of(ctx, id);
                                std::printf("%s flight of %.1f s along %.1f m: tracking error mean %.3f m, max %.3f m\n",
                                            o->time_free > 0 ? "time-free" : "time-bound", f.time, info.length, f.mean, f.max);

@@ -180,3 +180,29 @@ TEST(ApiScene, RaycastBatchReportsKinds) {
   EXPECT_EQ(h[2].hit, 0);
   EXPECT_EQ(h[2].primitive, -1);
 }
+
+// A follower handed a curve in flight: initial_speed through the ABI, and its bad values named.
+TEST(ApiFollower, InitialSpeedIsTakenUpAndBadValuesAreNamed) {
+  Ctx x;
+  const dc_vec3 keys[3] = {{0, 0, 1}, {3, 0, 1}, {6, 1, 1.5}};
+  const dc_trajectory_settings ts = dc_default_trajectory_settings();
+  dc_trajectory_id t{};
+  ASSERT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 3, &ts, &t), DC_OK) << x.error();
+  dc_follower_settings fs = dc_default_follower_settings();
+  EXPECT_EQ(fs.initial_speed, 0.0);
+  fs.initial_speed = 0.7;
+  dc_follower_id f{};
+  ASSERT_EQ(dc_follower_create(x.c, t, &fs, &f), DC_OK) << x.error();
+  dc_follow_goal g{};
+  ASSERT_EQ(dc_follower_step(x.c, f, 0.05, keys[0], 0.7, DC_FOLLOW_SPEED, &g), DC_OK) << x.error();
+  EXPECT_NEAR(g.speed, 0.7, 1e-12) << "holds the speed it was handed";
+  EXPECT_NEAR(g.goal_u, 0.7 * 0.05, 1e-9);
+  fs.initial_speed = -0.5;
+  EXPECT_EQ(dc_follower_create(x.c, t, &fs, &f), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("initial_speed"), std::string::npos) << x.error();
+  fs.initial_speed = NAN;
+  EXPECT_EQ(dc_follower_create(x.c, t, &fs, &f), DC_ERROR_INVALID_ARGUMENT);
+  // The context still works afterwards.
+  fs = dc_default_follower_settings();
+  EXPECT_EQ(dc_follower_create(x.c, t, &fs, &f), DC_OK) << x.error();
+}

@@ -105,11 +105,35 @@ TEST(Follower, SpeedModeReachesTheClampedSpeedAndBrakesForTheEnd) {
   EXPECT_TRUE(g.finished);
 }
 
+// A drone taking up a new curve in flight: the goal runs from the start at the given speed
+// (clamped to max_speed), not from rest.
+TEST(Follower, InitialSpeedIsTakenUpAndClamped) {
+  const auto c = curve_for(6, 5);
+  const double dt = 0.02;
+  for (const double v0 : {0.0, 0.8, 5.0}) {
+    FollowSettings s;
+    s.max_speed = 1.2;
+    s.max_acceleration = 1.0;
+    s.initial_speed = v0;
+    TimeFreeFollower f(c, s);
+    const FollowGoal g = f.step(dt, c->evaluate(0), 1.2, FollowInput::Speed);
+    const double start = std::min(v0, s.max_speed);
+    // One step changes the speed by at most max_acceleration * dt, from the initial speed.
+    EXPECT_NEAR(g.speed, std::min(start + s.max_acceleration * dt, s.max_speed), 1e-12) << "v0 " << v0;
+    EXPECT_NEAR(g.goal_u, g.speed * dt, 1e-9) << "v0 " << v0;
+  }
+}
+
 TEST(Follower, BadInputsAreRefused) {
   const auto c = curve_for(3, 1);
   FollowSettings s;
   s.max_speed = 0;
   EXPECT_THROW(TimeFreeFollower(c, s), dronecine::Error);
+  for (const double bad : {-0.1, static_cast<double>(NAN), static_cast<double>(INFINITY)}) {
+    FollowSettings t;
+    t.initial_speed = bad;
+    EXPECT_THROW(TimeFreeFollower(c, t), dronecine::Error) << bad;
+  }
   TimeFreeFollower f(c, FollowSettings{});
   EXPECT_THROW(f.step(0, Vec3::Zero(), 1, FollowInput::Speed), dronecine::Error);
   EXPECT_THROW(f.step(0.1, Vec3(NAN, 0, 0), 1, FollowInput::Speed), dronecine::Error);

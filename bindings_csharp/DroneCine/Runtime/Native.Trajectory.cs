@@ -71,6 +71,7 @@ namespace DroneCine
         public double MaxAcceleration;   // m/s^2
         public double SearchWindow;      // m
         public double MaxLead;           // m
+        public double InitialSpeed;      // m/s along the path at its start (a drone already flying)
         public static FollowerSettings Default() { return Native.dc_default_follower_settings(); }
     }
 

@@ -677,6 +677,9 @@ typedef struct dc_follower_settings {
   double max_acceleration;  /* m/s^2, > 0, clamp on the input acceleration; default 1 */
   double search_window;     /* m ahead of the last closest point searched; default 2 */
   double max_lead;          /* m the goal may run ahead of the closest point; default 1 */
+  double initial_speed;     /* m/s along the path at its start, >= 0 (clamped to max_speed);
+                               default 0. A drone taking up a new curve in flight passes its
+                               speed along the curve's start tangent, so it does not brake. */
 } dc_follower_settings;
 
 DC_API dc_follower_settings dc_default_follower_settings(void);

@@ -33,7 +33,7 @@ trajectory::SmoothSettings convert(const dc_trajectory_settings& s) {
 }
 
 trajectory::FollowSettings convert(const dc_follower_settings& s) {
-  return {s.max_speed, s.max_acceleration, s.search_window, s.max_lead};
+  return {s.max_speed, s.max_acceleration, s.search_window, s.max_lead, s.initial_speed};
 }
 
 
@@ -173,6 +173,7 @@ DC_API dc_follower_settings dc_default_follower_settings(void) {
   s.max_acceleration = d.max_acceleration;
   s.search_window = d.search_window;
   s.max_lead = d.max_lead;
+  s.initial_speed = d.initial_speed;
   return s;
 }
 

@@ -21,6 +21,8 @@ void validate(const FollowSettings& s) {
   positive(s.max_acceleration, "max_acceleration");
   positive(s.search_window, "search_window");
   positive(s.max_lead, "max_lead");
+  if (!(s.initial_speed >= 0 && std::isfinite(s.initial_speed)))
+    fail(Status::InvalidArgument, "initial_speed must be >= 0 and finite, got ", s.initial_speed);
 }
 
 TimeFreeFollower::TimeFreeFollower(std::shared_ptr<const PiecewiseQuintic> curve, FollowSettings settings)
@@ -28,6 +30,7 @@ TimeFreeFollower::TimeFreeFollower(std::shared_ptr<const PiecewiseQuintic> curve
   validate(s_);
   goal_.length = arc_.length();
   goal_.position = arc_.point(0);
+  goal_.speed = std::min(s_.initial_speed, s_.max_speed);
 }
 
 // Closest point within [u_prev, u_prev + window]: coarse samples, then golden section around

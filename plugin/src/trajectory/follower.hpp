@@ -20,6 +20,9 @@ struct FollowSettings {
   double search_window = 2.0;     // m ahead of the previous closest point searched each step
   double max_lead = 1.0;          // m the goal may run ahead of the closest point (so a lagging
                                   // drone is waited for instead of left behind)
+  // m/s along the path at its start, >= 0, above max_speed it is clamped: a replanned curve
+  // taken up by a drone already flying continues at its speed instead of starting at rest.
+  double initial_speed = 0.0;
 };
 void validate(const FollowSettings& s);
 
