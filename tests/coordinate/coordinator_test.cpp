@@ -211,3 +211,34 @@ TEST(Coordination, SceneCollisionsAreHardAndAvoided) {
   EXPECT_FALSE(p.candidate(1, r.assignment[1]).collides);
   EXPECT_FALSE(sc.sphere_collides(p.candidate(1, r.assignment[1]).destination, 0.35));
 }
+
+// A slave caught inside the master's shot (as after a master switch) stands by just outside
+// it, checked against an independently built (unwidened) frustum; elsewhere it stands by in
+// place. The stand-by candidate is the last one.
+TEST(Coordination, SlaveCaughtInTheShotStandsByOutsideIt) {
+  const auto lib = library();
+  std::vector<CoordDrone> drones(2);
+  drones[0].master = true;
+  drones[0].model = drones[1].model = model();
+  drones[0].master_pose.position = Vec3(7, 1, 1.6);
+  drones[1].radius = 0.35;
+  const Vec3 look = Vec3(7, 6, 1.6) - drones[0].master_pose.position;
+  drones[0].master_pose.yaw = std::atan2(-look.x(), look.y());
+  const auto shot = geometry::make_frustum(drones[0].model.camera, drones[0].master_pose);
+  for (const Vec3& at : {Vec3(7, 3.5, 1.6), Vec3(7.6, 4.0, 1.2), Vec3(6.2, 3.0, 2.0)}) {
+    ASSERT_TRUE(shot.contains(at));
+    drones[1].position = at;
+    const CoordinationProblem p(lib, drones, actors(), 2, nullptr, {}, {});
+    const Candidate& standby = p.candidate(1, p.candidate_count(1) - 1);
+    ASSERT_LT(standby.framing, 0);
+    EXPECT_FALSE(shot.contains(standby.destination)) << "from " << at.transpose();
+    EXPECT_EQ(standby.in_master_view, Visibility::NotVisible);
+    // Just outside: the nearest side, not across the room.
+    EXPECT_LT((standby.destination - at).norm(), 3.0) << "from " << at.transpose();
+    EXPECT_NEAR(standby.cost, (standby.destination - at).norm(), 1e-12);
+  }
+  drones[1].position = Vec3(1, 2, 1.6);  // beside the master, out of the shot
+  ASSERT_FALSE(shot.contains(drones[1].position));
+  const CoordinationProblem p(lib, drones, actors(), 2, nullptr, {}, {});
+  EXPECT_EQ(p.candidate(1, p.candidate_count(1) - 1).destination, drones[1].position);
+}

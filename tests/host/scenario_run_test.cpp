@@ -91,6 +91,40 @@ TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterminist
   EXPECT_GE(replans, 3) << "three requests, and the actors walk";
 }
 
+// The actors walk, so the director replans every half second while the drone flies. A
+// replan whose new curve leaves in the direction the drone is already flying must not brake
+// it: the follower takes up the drone's speed along the curve (it used to start at rest,
+// which cost up to 40% of the speed at each replan).
+TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
+  const Scenario sc = sample("default.json", "replan_speed");
+  Context ctx;
+  ScenarioRun run(ctx, sc, true);
+  run_to_end(run);
+  const RunDrone& d = run.drones().front();
+  const auto speed = [](const Sample& s) { return std::hypot(s.state.velocity.x, s.state.velocity.y, s.state.velocity.z); };
+  int checked = 0;
+  size_t curve = 0;
+  for (size_t i = 0; i < d.samples.size(); ++i) {
+    if (!d.samples[i].out.replanned) continue;
+    const std::vector<dc_vec3>& c = d.curves.at(curve++);
+    const Sample& s = d.samples[i];
+    const double v = speed(s);
+    if (v < 0.3 || c.size() < 10) continue;
+    // Direction of the new curve's start (it starts at rest: take a point ~3% along).
+    const dc_vec3 a = c.front(), b = c[c.size() / 30];
+    const double len = dist(a, b);
+    if (len < 1e-6) continue;
+    const double cos_turn = ((b.x - a.x) * s.state.velocity.x + (b.y - a.y) * s.state.velocity.y +
+                             (b.z - a.z) * s.state.velocity.z) / (len * v);
+    if (cos_turn < std::cos(30 * M_PI / 180)) continue;  // a real change of direction may slow it
+    double lowest = v;
+    for (size_t j = i; j < d.samples.size() && d.samples[j].t < s.t + 0.5; ++j) lowest = std::min(lowest, speed(d.samples[j]));
+    EXPECT_GT(lowest, 0.85 * v) << "replan at t=" << s.t << ": " << v << " m/s dropped to " << lowest;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3) << "the scenario replans in flight along the way it flies";
+}
+
 TEST(ScenarioRun, ReplansAroundAnObstacleThatMovesOntoThePath) {
   Scenario sc = sample("default.json", "obstacle");
   auto& doc = sc.doc;
@@ -126,12 +160,17 @@ TEST(ScenarioRun, ReplansAroundAnObstacleThatMovesOntoThePath) {
 
 class MultiDrone : public ::testing::TestWithParam<const char*> {};
 
+// A master switch (the scenarios make one at 10 s) can find a slave inside the new master's
+// shot, and no drone leaves a shot instantly: such a slave must be out of it within
+// kLeaveShot, by the nearest side; outside those windows no slave is ever in the shot.
 TEST_P(MultiDrone, NoHardConflictAtAnyFrame) {
+  constexpr double kLeaveShot = 2.5;  // s
   const Scenario sc = sample(GetParam(), std::string("multi_") + GetParam());
   Context ctx;
   ScenarioRun run(ctx, sc, true);
-  int checked = 0, in_shot = 0, too_close = 0;
-  double min_pair = INFINITY;
+  int checked = 0, in_shot = 0, too_close = 0, switches = 0, leaving = 0;
+  double min_pair = INFINITY, switched_at = -INFINITY, last_in_shot = -INFINITY;
+  int last_master = -1;
   while (!run.finished()) {
     run.tick();
     auto& drones = run.drones();
@@ -147,15 +186,28 @@ TEST_P(MultiDrone, NoHardConflictAtAnyFrame) {
       if (drones[i].samples.back().out.role == DC_ROLE_MASTER) master = static_cast<int>(i);
     ASSERT_GE(master, 0);
     const Sample& m = drones[master].samples.back();
+    if (last_master >= 0 && master != last_master) switched_at = m.t, ++switches;
+    last_master = master;
     for (size_t i = 0; i < drones.size(); ++i) {
       if (static_cast<int>(i) == master) continue;
       ++checked;
-      in_shot += in_view(m.state.position, m.state.yaw, m.gimbal_tilt, drones[master].settings.fov_h,
-                         drones[master].settings.aspect, drones[i].samples.back().state.position);
+      const bool seen = in_view(m.state.position, m.state.yaw, m.gimbal_tilt, drones[master].settings.fov_h,
+                                drones[master].settings.aspect, drones[i].samples.back().state.position);
+      if (!seen) continue;
+      if (m.t - switched_at <= kLeaveShot) {
+        ++leaving;
+        last_in_shot = std::max(last_in_shot, m.t - switched_at);
+      } else {
+        ++in_shot;
+      }
     }
   }
   EXPECT_GT(checked, 0);
   EXPECT_EQ(too_close, 0) << "closest pair " << min_pair << " m";
   EXPECT_EQ(in_shot, 0) << "slave seen by the master in " << in_shot << " of " << checked << " checks";
+  if (leaving > 0) {
+    std::printf("%s: a slave was in the new master's shot for %.2f s after the switch\n", GetParam(), last_in_shot);
+    EXPECT_GE(switches, 1) << "only a switch may put a slave in the shot";
+  }
 }
 INSTANTIATE_TEST_SUITE_P(Scenarios, MultiDrone, ::testing::Values("two_drones.json", "three_drones.json", "four_drones.json"));

@@ -871,7 +871,9 @@ DC_API dc_status dc_drone_get_path(dc_context* ctx, dc_drone_id drone, const dc_
  * *out_written = 0 when it has none. */
 DC_API dc_status dc_drone_sample_trajectory(dc_context* ctx, dc_drone_id drone, int32_t count, dc_vec3* out_positions,
                                             int32_t* out_written);
-/* Makes a drone the master; the previous master becomes a slave (section 7). */
+/* Makes a drone the master; the previous master becomes a slave (section 7). It takes effect
+ * at once: a slave inside the new master's shot with no framing free of it stands by just
+ * outside the shot, across its nearest side (docs/coordination.md). */
 DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone);
 
 /* ------------------------------------------------------------------------------------ */

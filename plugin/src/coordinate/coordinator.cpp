@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "common/error.hpp"
 #include "orientation/feasible_orientation.hpp"
@@ -20,6 +22,20 @@ std::vector<geometry::Vec2> framing_screen(const framing::Framing& f, const geom
   const double x = std::tan(0.5 * f.alpha.centre()) / geometry::tan_half_fov_h(cam);
   const double sx = std::min(x, 0.9);
   return {geometry::Vec2(-sx, 0), geometry::Vec2(sx, 0)};
+}
+
+// The nearest free point just outside the frustum's side planes from p inside it: across the
+// nearest side first (the near and far planes would lead behind the master or 40 m away).
+std::optional<Vec3> out_of_shot(const geometry::Frustum& f, const Vec3& p, double radius, const scene::Scene* scene) {
+  std::array<std::pair<double, int>, 4> sides;
+  for (int i = 0; i < 4; ++i) sides[i] = {f.planes[i].n.dot(p) + f.planes[i].d, i};
+  std::sort(sides.begin(), sides.end());
+  for (const double margin : {0.3, 0.8})
+    for (const auto& [inside, i] : sides) {
+      const Vec3 q = p - (inside + radius + margin) * f.planes[i].n;
+      if (!f.contains(q) && (!scene || !scene->sphere_collides(q, radius))) return q;
+    }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -99,15 +115,24 @@ void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& l
     if (std::find(drone.excluded.begin(), drone.excluded.end(), c.framing) != drone.excluded.end()) c.collides = true;
     candidates_[d].push_back(c);
   }
-  // Standing by: hover where it is, looking at the targets.
+  // Standing by: hover where it is, looking at the targets. A slave already inside the
+  // master's shot (a master switch can put it there) stands by just outside it instead: with
+  // every framing in the shot too, hovering in place would leave a hard conflict no repair
+  // can remove, and it would stay in the picture.
   Candidate standby;
   standby.destination = drone.position;
-  standby.pose.position = drone.position;
-  const Vec3 look = mid - drone.position;
+  if (master_ >= 0 && master_frustum_.contains(drone.position))
+    if (const auto out = out_of_shot(master_frustum_, drone.position, drone.radius, scene)) standby.destination = *out;
+  standby.pose.position = standby.destination;
+  const Vec3 look = mid - standby.destination;
   standby.pose.yaw = std::atan2(-look.x(), look.y());
   standby.frustum = geometry::make_frustum(drone.model.camera, standby.pose);
   standby.view_dir = look.norm() > 0 ? Vec3(look.normalized()) : Vec3(Vec3::UnitY());
-  if (master_ >= 0) standby.in_master_view = master_frustum_.contains(drone.position) ? Visibility::Full : Visibility::NotVisible;
+  if (master_ >= 0)
+    standby.in_master_view = master_frustum_.contains(standby.destination) ? Visibility::Full : Visibility::NotVisible;
+  if (standby.destination != drone.position)
+    standby.cost = cost ? cost(d, drone.position, standby.destination) : (standby.destination - drone.position).norm();
+  if (!std::isfinite(standby.cost)) standby.in_master_view = Visibility::Full;  // unreachable: stays in the shot
   candidates_[d].push_back(standby);
 }
 

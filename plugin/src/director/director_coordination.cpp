@@ -112,6 +112,22 @@ void Director::coordinate_slaves(const World& w) {
     const bool changed = d.out.framing != cand.framing || d.standing_by != (cand.framing < 0);
     d.out.framing = cand.framing;
     d.standing_by = cand.framing < 0;
+    if (cand.framing < 0 && (cand.destination - d.state.position).norm() > settings_.end_capture) {
+      // Standing by out of the master's shot: fly there looking at the master's targets.
+      d.view.target_count = count;
+      d.view.targets[0] = master.view.targets[0];
+      d.view.targets[1] = master.view.targets[count == 2 ? 1 : 0];
+      d.view.screen[0] = count == 2 ? Vec2(-0.3, 0) : Vec2(0, 0.15);
+      d.view.screen[1] = Vec2(0.3, 0);
+      const bool moved = !d.assigned_viewpoint || (*d.assigned_viewpoint - cand.destination).norm() > settings_.replan_distance;
+      d.assigned_viewpoint = cand.destination;
+      d.frames_targets = true;
+      if (changed || moved || d.mode != Mode::Framing) {
+        d.mode = Mode::Framing;
+        d.needs_plan = true;
+      }
+      continue;
+    }
     if (cand.framing < 0) {
       // Standing by: every framing would put it in the shot or in someone's way.
       if (changed || d.mode != Mode::Idle) {

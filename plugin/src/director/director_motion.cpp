@@ -176,6 +176,11 @@ void Director::plan(const World& w, Drone& d) {
   trajectory::FollowSettings fs;
   fs.max_speed = d.spec.limits.max_speed;
   fs.max_acceleration = d.spec.limits.max_acceleration;
+  // A drone replanning in flight takes up the new curve at its speed along the curve's start
+  // (the curve starts at rest, so its direction is that of a point a little way along);
+  // starting the follower at 0 braked the drone at every replan.
+  const Vec3 lead = d.curve->evaluate(std::min(0.05, d.curve->duration() / 100)) - d.curve->evaluate(0);
+  if (lead.norm() > 0) fs.initial_speed = std::max(0.0, d.state.velocity.dot(lead.normalized()));
   d.follower = std::make_unique<trajectory::TimeFreeFollower>(d.curve, fs);
 }
 
