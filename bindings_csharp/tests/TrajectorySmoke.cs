@@ -68,6 +68,13 @@ namespace DroneCine.Smoke
                 var bad = TrajectorySettings.Default();
                 bad.MaxSpeed = -1;
                 Assert.Throws(Status.InvalidArgument, () => ctx.SmoothTrajectory(k, null, bad), "negative speed limit");
+                // A curve for a drone already flying leaves with its velocity.
+                var moving = TrajectorySettings.Default();
+                moving.StartVelocity = new Vec3(0.5, 0.2, 0);
+                var s0 = ctx.Evaluate(ctx.SmoothTrajectory(k, null, moving), 0);
+                Assert.True(Math.Abs(s0.Velocity.X - 0.5) < 1e-9 && Math.Abs(s0.Velocity.Y - 0.2) < 1e-9, "start velocity kept");
+                moving.StartVelocity = new Vec3(0, 2 * moving.MaxSpeed, 0);
+                Assert.Throws(Status.InvalidArgument, () => ctx.SmoothTrajectory(k, null, moving), "start faster than the limit");
                 bad = new TrajectorySettings();
                 Assert.Throws(Status.BadSettings, () => ctx.SmoothTrajectory(k, null, bad), "settings not from Default()");
             }

@@ -167,6 +167,20 @@ void add_limits(CLI::App& app, dc_trajectory_settings& s) {
   app.add_option("--max-speed", s.max_speed, "speed limit (m/s)");
   app.add_option("--max-acceleration", s.max_acceleration, "acceleration limit (m/s^2)");
   app.add_option("--nominal-speed", s.nominal_speed, "cruise speed for the time allocation (m/s)");
+  // Parsed while CLI11 parses, so a bad value must be CLI11's error, not ours.
+  const auto vec3_into = [](dc_vec3& out, const char* option) {
+    return [&out, option](const std::string& v) {
+      try {
+        out = parse_vec3(v, option);
+      } catch (const HostError& e) {
+        throw CLI::ValidationError(option, e.what());
+      }
+    };
+  };
+  app.add_option_function<std::string>("--start-velocity", vec3_into(s.start_velocity, "--start-velocity"),
+                                       "x,y,z: the curve's velocity at the first key point (m/s; default 0, at rest)");
+  app.add_option_function<std::string>("--start-acceleration", vec3_into(s.start_acceleration, "--start-acceleration"),
+                                       "x,y,z: the curve's acceleration at the first key point (m/s^2; default 0)");
 }
 
 const Register smooth_reg{{"smooth", "Smooth key points into a C4 trajectory (Ipopt, portal-constrained jerk minimisation)",

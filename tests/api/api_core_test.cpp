@@ -206,3 +206,26 @@ TEST(ApiFollower, InitialSpeedIsTakenUpAndBadValuesAreNamed) {
   fs = dc_default_follower_settings();
   EXPECT_EQ(dc_follower_create(x.c, t, &fs, &f), DC_OK) << x.error();
 }
+
+// A trajectory for a drone already flying: the start state through the ABI, its bad values named.
+TEST(ApiTrajectory, StartStateIsKeptAndBadValuesAreNamed) {
+  Ctx x;
+  const dc_vec3 keys[3] = {{0, 0, 1}, {3, 0, 1}, {6, 1, 1.5}};
+  dc_trajectory_settings ts = dc_default_trajectory_settings();
+  EXPECT_EQ(ts.start_velocity.x, 0.0);
+  ts.start_velocity = {0.0, 0.8, 0.0};
+  ts.start_acceleration = {0.2, 0.0, 0.0};
+  dc_trajectory_id t{};
+  ASSERT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 3, &ts, &t), DC_OK) << x.error();
+  dc_trajectory_sample s{};
+  ASSERT_EQ(dc_trajectory_evaluate(x.c, t, 0, &s), DC_OK) << x.error();
+  EXPECT_NEAR(s.velocity.y, 0.8, 1e-9);
+  EXPECT_NEAR(s.acceleration.x, 0.2, 1e-9);
+  ts.start_velocity = {0.0, NAN, 0.0};
+  EXPECT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 3, &ts, &t), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("start_velocity"), std::string::npos) << x.error();
+  ts.start_velocity = {0.0, 0.0, 0.0};
+  ts.start_acceleration = {0.0, 0.0, 10 * ts.max_acceleration};
+  EXPECT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 3, &ts, &t), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("start_acceleration"), std::string::npos) << x.error();
+}

@@ -81,6 +81,38 @@ TEST_P(C4Sweep, QuadraticFormEqualsQuadratureOfSquaredJerk) {
   EXPECT_NEAR(curve.jerk_integral(), quad, 1e-8 * std::max(1.0, quad));
 }
 
+// A curve taken up in flight: the given start velocity and acceleration hold exactly, the
+// curve is still C4 at every joint, passes the key points, ends at rest, and its energy form
+// (now over the key points and the start state) still equals the quadrature.
+TEST_P(C4Sweep, GivenStartStateHoldsAndTheCurveStaysC4) {
+  const auto [n, seed] = GetParam();
+  const auto path = random_path(n, seed);
+  std::mt19937_64 rng(seed + 11);
+  std::normal_distribution<double> g(0, 1);
+  const Vec3 v0(g(rng), g(rng), 0.3 * g(rng)), a0(0.5 * g(rng), 0.5 * g(rng), 0.1 * g(rng));
+  const C4System sys(random_times(n, seed + 4), C4System::Energy::Compute, StartState::Given);
+  ASSERT_EQ(sys.input_count(), n + 3);
+  const KeyMatrix in = with_start_state(keys_of(path.keys), v0, a0);
+  const auto curve = sys.interpolate(in);
+  EXPECT_LT((curve.evaluate(0, 1) - v0).norm(), 1e-9);
+  EXPECT_LT((curve.evaluate(0, 2) - a0).norm(), 1e-9);
+  for (int order = 1; order <= 2; ++order)
+    EXPECT_LT(curve.evaluate(curve.duration(), order).norm(), 1e-7) << "order " << order << " at the end";
+  for (int j = 0; j <= n; ++j) EXPECT_LT((curve.joint(j) - path.keys[static_cast<size_t>(j)]).norm(), 1e-9);
+  for (int j = 1; j < n; ++j) {
+    const double Tl = curve.segment_durations()[static_cast<size_t>(j - 1)];
+    for (int order = 0; order <= 4; ++order)
+      expect_close_relative(curve.segment_evaluate(j - 1, Tl, order), curve.segment_evaluate(j, 0, order), "C4", j, order);
+  }
+  EXPECT_NEAR(sys.jerk_integral(in), curve.jerk_integral(), 1e-8 * std::max(1.0, curve.jerk_integral()));
+  // A zero start state is the rest-to-rest curve.
+  const auto rest = C4System(random_times(n, seed + 4)).interpolate(keys_of(path.keys));
+  const auto zero = sys.interpolate(with_start_state(keys_of(path.keys), Vec3::Zero(), Vec3::Zero()));
+  for (double t = 0; t <= rest.duration(); t += rest.duration() / 37) EXPECT_LT((rest.evaluate(t) - zero.evaluate(t)).norm(), 1e-9);
+  // The wrong number of inputs is refused by name.
+  EXPECT_THROW(sys.interpolate(keys_of(path.keys)), dronecine::Error);
+}
+
 INSTANTIATE_TEST_SUITE_P(Segments, C4Sweep,
                          ::testing::Combine(::testing::Values(1, 2, 3, 7, 20, 60), ::testing::Values(1u, 7u, 42u)));
 

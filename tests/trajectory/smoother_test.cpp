@@ -25,6 +25,18 @@ void expect_in_portals(const SmoothResult& r, const paths::SamplePath& p) {
   }
 }
 
+// Denser than the re-timing's own sampling (301 per segment), so peaks between its samples
+// are caught.
+void expect_within_limits(const PiecewiseQuintic& c, const DynamicLimits& limits) {
+  for (int i = 0; i < c.segment_count(); ++i) {
+    const double T = c.segment_durations()[static_cast<size_t>(i)];
+    for (int k = 0; k <= 300; ++k) {
+      EXPECT_LE(c.segment_evaluate(i, T * k / 300, 1).norm(), limits.max_speed * 1.001) << "segment " << i;
+      EXPECT_LE(c.segment_evaluate(i, T * k / 300, 2).norm(), limits.max_acceleration * 1.001) << "segment " << i;
+    }
+  }
+}
+
 class SmoothSweep : public ::testing::TestWithParam<std::tuple<int, unsigned>> {};
 
 TEST_P(SmoothSweep, KeyPointsStayInsideTheirPortals) {
@@ -80,14 +92,7 @@ TEST_P(SmoothSweep, SpeedAndAccelerationLimitsHoldAfterRetiming) {
   const auto r = smooth(p.keys, p.portals, s);
   EXPECT_TRUE(r.retimed);
   EXPECT_GT(r.slowdown, 1.0);
-  // Denser than the re-timing's own sampling, so peaks between its samples are caught.
-  for (int i = 0; i < r.curve.segment_count(); ++i) {
-    const double T = r.curve.segment_durations()[static_cast<size_t>(i)];
-    for (int k = 0; k <= 300; ++k) {
-      EXPECT_LE(r.curve.segment_evaluate(i, T * k / 300, 1).norm(), s.limits.max_speed * 1.001);
-      EXPECT_LE(r.curve.segment_evaluate(i, T * k / 300, 2).norm(), s.limits.max_acceleration * 1.001);
-    }
-  }
+  expect_within_limits(r.curve, s.limits);
   expect_in_portals(r, p);
 }
 
@@ -98,6 +103,31 @@ TEST_P(SmoothSweep, SameInputGivesBitIdenticalCurve) {
   const auto b = smooth(p.keys, p.portals, SmoothSettings{});
   ASSERT_EQ(a.curve.segment_count(), b.curve.segment_count());
   for (int i = 0; i < a.curve.segment_count(); ++i) EXPECT_EQ(a.curve.coefficients(i), b.curve.coefficients(i));
+}
+
+// A replanned curve for a drone already flying: it leaves with the drone's velocity and
+// acceleration, its key points stay in their portals, the optimisation still only improves
+// on the interpolating curve, and re-timing still brings it within the limits.
+TEST_P(SmoothSweep, GivenStartStateIsKeptThroughOptimisationAndRetiming) {
+  const auto [n, seed] = GetParam();
+  const auto p = random_path(n, seed);
+  SmoothSettings s;
+  s.limits.max_speed = 1.2;
+  s.limits.max_acceleration = 1.0;
+  // 0.9 of the speed limit, pointing away from the first key point half the time.
+  const Vec3 out = (p.keys[1] - p.keys[0]).normalized();
+  const Vec3 side = out.cross(Vec3::UnitZ()).norm() > 1e-6 ? Vec3(out.cross(Vec3::UnitZ()).normalized()) : Vec3::UnitX();
+  s.start_velocity = 1.08 * (seed % 2 ? side : Vec3(-out));
+  s.start_acceleration = 0.3 * out;
+  const auto r = smooth(p.keys, p.portals, s);
+  EXPECT_NE(r.status, SmoothStatus::SolverFailed) << r.solver_message;
+  EXPECT_LT((r.curve.evaluate(0, 1) - s.start_velocity).norm(), 1e-9);
+  EXPECT_LT((r.curve.evaluate(0, 2) - s.start_acceleration).norm(), 1e-9);
+  EXPECT_LT(r.curve.evaluate(r.curve.duration(), 1).norm(), 1e-7) << "still ends at rest";
+  EXPECT_LE(r.jerk_optimised, r.jerk_interpolating);
+  EXPECT_EQ(r.keys.rows(), n + 1) << "key points only";
+  expect_in_portals(r, p);
+  expect_within_limits(r.curve, s.limits);
 }
 
 INSTANTIATE_TEST_SUITE_P(Paths, SmoothSweep,
@@ -164,6 +194,12 @@ TEST(Smooth, BadInputIsRefusedWithTheArgumentNamed) {
   s.limits.max_speed = -1;
   EXPECT_NE(message(p.keys, p.portals, s).find("max_speed"), std::string::npos);
   EXPECT_NE(message(p.keys, std::vector<Portal>(2), {}).find("one per key point"), std::string::npos);
+  s = SmoothSettings{};
+  s.start_velocity = Vec3(0, 2 * s.limits.max_speed, 0);
+  EXPECT_NE(message(p.keys, p.portals, s).find("start_velocity"), std::string::npos);
+  s = SmoothSettings{};
+  s.start_acceleration = Vec3(NAN, 0, 0);
+  EXPECT_NE(message(p.keys, p.portals, s).find("start_acceleration"), std::string::npos);
 }
 
 }  // namespace

@@ -36,6 +36,8 @@ namespace DroneCine
         public int Optimise;             // 1 move key points within portals, 0 interpolate
         public int MaxIterations;
         public double Tolerance;
+        public Vec3 StartVelocity;       // m/s at the first key point (a drone replanning in flight)
+        public Vec3 StartAcceleration;   // m/s^2 at the first key point
         public static TrajectorySettings Default() { return Native.dc_default_trajectory_settings(); }
     }
 

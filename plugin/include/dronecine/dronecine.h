@@ -612,6 +612,10 @@ typedef struct dc_trajectory_settings {
   int32_t optimise;         /* 1: move key points within portals (default); 0: interpolate only */
   int32_t max_iterations;   /* Ipopt iterations, 1..100000; default 100 */
   double tolerance;         /* Ipopt relative tolerance on the O(1)-scaled objective, > 0; default 1e-6 */
+  dc_vec3 start_velocity;     /* m/s at the first key point; default 0 (start at rest). A drone
+                                 replanning in flight passes its own so the curve leaves the way
+                                 it flies; |v| <= max_speed */
+  dc_vec3 start_acceleration; /* m/s^2 at the first key point; default 0; |a| <= max_acceleration */
 } dc_trajectory_settings;
 
 DC_API dc_trajectory_settings dc_default_trajectory_settings(void);

@@ -29,6 +29,8 @@ trajectory::SmoothSettings convert(const dc_trajectory_settings& s) {
   out.optimise = s.optimise == 1;
   out.max_iterations = s.max_iterations;
   out.tolerance = s.tolerance;
+  out.start_velocity = to_vec(s.start_velocity, "settings->start_velocity");
+  out.start_acceleration = to_vec(s.start_acceleration, "settings->start_acceleration");
   return out;
 }
 
@@ -82,6 +84,8 @@ DC_API dc_trajectory_settings dc_default_trajectory_settings(void) {
   s.optimise = d.optimise ? 1 : 0;
   s.max_iterations = d.max_iterations;
   s.tolerance = d.tolerance;
+  s.start_velocity = from_vec(d.start_velocity);
+  s.start_acceleration = from_vec(d.start_acceleration);
   return s;
 }
 

@@ -169,6 +169,9 @@ void Director::plan(const World& w, Drone& d) {
   const auto t1 = std::chrono::steady_clock::now();
   trajectory::SmoothSettings ss;
   ss.limits = d.spec.limits;
+  // The curve starts at rest (ss.start_velocity stays 0): starting it with the drone's
+  // velocity kept turns smooth but raised the framing error and cut clearances in every
+  // sample scenario (docs/trajectory.md); the follower's initial speed keeps the speed.
   const auto smoothed = trajectory::smooth(path.points, portals_of(w.map, path), ss);
   d.out.smoothing_ms += ms_since(t1);
   d.out.smooth_status = smoothed.status;

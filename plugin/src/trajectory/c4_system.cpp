@@ -34,24 +34,34 @@ Eigen::Matrix<double, 6, 6> jerk_energy(double T) {
 
 namespace {
 
-// Where entry m of a segment's y vector comes from: a key point, an interior joint unknown,
-// or a fixed zero (end velocity / acceleration).
+// Where entry m of a segment's y vector comes from: an input (key point, or the given start
+// velocity / acceleration), an interior joint unknown, or a fixed zero (rest at an end).
 struct Source {
   enum Kind { Key, Unknown, Zero } kind;
   int index;
 };
 
-Source source_of(int segment, int m, int n) {
+Source source_of(int segment, int m, int n, StartState start) {
   const int joint = segment + (m >= 3 ? 1 : 0);
   const int local = m % 3;
   if (local == 0) return {Source::Key, joint};
+  if (joint == 0 && start == StartState::Given) return {Source::Key, n + local};
   if (joint == 0 || joint == n) return {Source::Zero, 0};
   return {Source::Unknown, 2 * (joint - 1) + (local - 1)};
 }
 
 }  // namespace
 
-C4System::C4System(std::vector<double> durations, Energy energy) : durations_(std::move(durations)) {
+KeyMatrix with_start_state(const KeyMatrix& keys, const Vec3& velocity, const Vec3& acceleration) {
+  KeyMatrix out(keys.rows() + 2, 3);
+  out.topRows(keys.rows()) = keys;
+  out.row(keys.rows()) = velocity.transpose();
+  out.row(keys.rows() + 1) = acceleration.transpose();
+  return out;
+}
+
+C4System::C4System(std::vector<double> durations, Energy energy, StartState start)
+    : durations_(std::move(durations)), start_(start) {
   const int n = segment_count();
   if (n < 1) fail(Status::InvalidArgument, "a trajectory needs at least 2 key points, got ", n + 1);
   for (int i = 0; i < n; ++i)
@@ -59,12 +69,13 @@ C4System::C4System(std::vector<double> durations, Energy energy) : durations_(st
       fail(Status::InvalidArgument, "segment ", i, " duration must be > 0, got ", durations_[static_cast<size_t>(i)]);
 
   const int m = 2 * (n - 1);
+  const int inputs = input_count();
   std::vector<Eigen::Matrix<double, 6, 6>> C(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) C[static_cast<size_t>(i)] = hermite_coefficients(durations_[static_cast<size_t>(i)]);
 
   // M D + B k = 0 from C3 and C4 at each interior joint j (segment j-1 end = segment j start).
   // Rows are scaled by T^order of the shorter side so short and long segments weigh alike.
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, m), B = Eigen::MatrixXd::Zero(m, n + 1);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, m), B = Eigen::MatrixXd::Zero(m, inputs);
   for (int j = 1; j < n; ++j) {
     for (int order = 3; order <= 4; ++order) {
       const int row = 2 * (j - 1) + (order - 3);
@@ -76,23 +87,23 @@ C4System::C4System(std::vector<double> durations, Energy energy) : durations_(st
         const auto& w = side == 0 ? left : right;
         const int seg = j - 1 + side;
         for (int e = 0; e < 6; ++e) {
-          const Source src = source_of(seg, e, n);
+          const Source src = source_of(seg, e, n, start_);
           if (src.kind == Source::Key) B(row, src.index) += scale * w(e);
           else if (src.kind == Source::Unknown) M(row, src.index) += scale * w(e);
         }
       }
     }
   }
-  S_ = m > 0 ? Eigen::MatrixXd(-M.partialPivLu().solve(B)) : Eigen::MatrixXd::Zero(0, n + 1);
+  S_ = m > 0 ? Eigen::MatrixXd(-M.partialPivLu().solve(B)) : Eigen::MatrixXd::Zero(0, inputs);
   if (!S_.allFinite()) fail(Status::Degenerate, "the C4 system is singular for these segment durations");
 
   if (energy == Energy::Skip) return;
-  Q_ = Eigen::MatrixXd::Zero(n + 1, n + 1);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, n + 1);
+  Q_ = Eigen::MatrixXd::Zero(inputs, inputs);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, inputs);
   for (int i = 0; i < n; ++i) {
     P.setZero();
     for (int e = 0; e < 6; ++e) {
-      const Source src = source_of(i, e, n);
+      const Source src = source_of(i, e, n, start_);
       if (src.kind == Source::Key) P(e, src.index) = 1;
       else if (src.kind == Source::Unknown) P.row(e) = S_.row(src.index);
     }
@@ -105,7 +116,9 @@ C4System::C4System(std::vector<double> durations, Energy energy) : durations_(st
 
 PiecewiseQuintic C4System::interpolate(const KeyMatrix& keys) const {
   const int n = segment_count();
-  if (keys.rows() != n + 1) fail(Status::InvalidArgument, "expected ", n + 1, " key points, got ", keys.rows());
+  if (keys.rows() != input_count())
+    fail(Status::InvalidArgument, "expected ", input_count(), " input rows (", n + 1, " key points",
+         start_ == StartState::Given ? " and the start velocity and acceleration" : "", "), got ", keys.rows());
   const Eigen::Matrix<double, Eigen::Dynamic, 3> D = S_ * keys;
   std::vector<SegmentCoeffs> coeffs(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -113,6 +126,7 @@ PiecewiseQuintic C4System::interpolate(const KeyMatrix& keys) const {
     y.row(0) = keys.row(i);
     y.row(3) = keys.row(i + 1);
     if (i > 0) y.row(1) = D.row(2 * (i - 1)), y.row(2) = D.row(2 * (i - 1) + 1);
+    else if (start_ == StartState::Given) y.row(1) = keys.row(n + 1), y.row(2) = keys.row(n + 2);
     if (i + 1 < n) y.row(4) = D.row(2 * i), y.row(5) = D.row(2 * i + 1);
     coeffs[static_cast<size_t>(i)] = (hermite_coefficients(durations_[static_cast<size_t>(i)]) * y).transpose();
   }

@@ -1,6 +1,8 @@
 #pragma once
 // The linear system of section 6.3 for fixed segment durations: a piecewise quintic through
-// key points k_0..k_n, C4 at every joint, zero velocity and acceleration at both ends.
+// key points k_0..k_n, C4 at every joint, zero velocity and acceleration at both ends -- or,
+// for a curve taken up by a drone already flying, a given velocity and acceleration at the
+// start (StartState::Given), which enter the system as two more fixed inputs.
 //
 // Each segment is the quintic Hermite interpolant of the position, velocity and acceleration
 // at its two joints, so C0..C2 hold by construction; the unknowns are (v_j, a_j) at the n-1
@@ -16,27 +18,37 @@ namespace dronecine::trajectory {
 
 using KeyMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // row j = key point j
 
+// Inputs are the key points (rows 0..n); with StartState::Given, row n+1 is the start
+// velocity and row n+2 the start acceleration.
+enum class StartState { AtRest, Given };
+KeyMatrix with_start_state(const KeyMatrix& keys, const Vec3& velocity, const Vec3& acceleration);
+
 class C4System {
  public:
   // durations.size() >= 1, each > 0. The energy form costs O(n^3); interpolation alone
   // (re-timing) skips it.
   enum class Energy { Compute, Skip };
-  explicit C4System(std::vector<double> durations, Energy energy = Energy::Compute);
+  explicit C4System(std::vector<double> durations, Energy energy = Energy::Compute,
+                    StartState start = StartState::AtRest);
 
   int segment_count() const { return static_cast<int>(durations_.size()); }
+  StartState start_state() const { return start_; }
+  // Rows of the input matrix: n + 1 key points, plus 2 with a given start state.
+  int input_count() const { return segment_count() + (start_ == StartState::Given ? 3 : 1); }
   const std::vector<double>& durations() const { return durations_; }
-  // (2(n-1)) x (n+1): rows 2(j-1), 2(j-1)+1 give v_j, a_j of interior joint j.
+  // (2(n-1)) x input_count(): rows 2(j-1), 2(j-1)+1 give v_j, a_j of interior joint j.
   const Eigen::MatrixXd& joint_map() const { return S_; }
-  // (n+1) x (n+1), symmetric positive semi-definite: sum over axes of k_a^T Q k_a is the
-  // integral of the squared jerk. Empty when built with Energy::Skip.
+  // input_count() squared, symmetric positive semi-definite: sum over axes of k_a^T Q k_a is
+  // the integral of the squared jerk. Empty when built with Energy::Skip.
   const Eigen::MatrixXd& energy() const { return Q_; }
 
-  // The C4 curve through the key points ((n+1) x 3).
+  // The C4 curve through the inputs (input_count() x 3).
   PiecewiseQuintic interpolate(const KeyMatrix& keys) const;
   double jerk_integral(const KeyMatrix& keys) const;
 
  private:
   std::vector<double> durations_;
+  StartState start_ = StartState::AtRest;
   Eigen::MatrixXd S_;
   Eigen::MatrixXd Q_;
 };

@@ -9,6 +9,7 @@ namespace {
 // Stretch a little past the measured ratio: peaks between samples can exceed the samples.
 constexpr double kRetimeMargin = 1.02;
 constexpr int kLocalRounds = 6;
+constexpr int kUniformRoundsGiven = 8;
 
 double ratio(const SegmentPeaks& p, const DynamicLimits& l) {
   return std::max(p.speed / l.max_speed, std::sqrt(p.acceleration / l.max_acceleration));
@@ -27,7 +28,8 @@ double total(const std::vector<double>& v) {
 }
 }  // namespace
 
-std::vector<double> allocate_times(const KeyMatrix& keys, const TimeAllocation& alloc, const DynamicLimits& limits) {
+std::vector<double> allocate_times(const KeyMatrix& keys, const TimeAllocation& alloc, const DynamicLimits& limits,
+                                   StartState start) {
   const int n = static_cast<int>(keys.rows()) - 1;
   std::vector<double> T(static_cast<size_t>(std::max(n, 0)));
   const double v = std::min(alloc.nominal_speed, limits.max_speed);
@@ -37,7 +39,7 @@ std::vector<double> allocate_times(const KeyMatrix& keys, const TimeAllocation& 
   }
   if (n > 0) {
     const double ramp = v / (2 * limits.max_acceleration);
-    T.front() += ramp;
+    if (start == StartState::AtRest) T.front() += ramp;
     T.back() += ramp;
   }
   return T;
@@ -57,10 +59,12 @@ std::vector<SegmentPeaks> measure_peaks(const PiecewiseQuintic& curve) {
   return out;
 }
 
-RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits) {
+RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits,
+                    StartState start) {
   const double original = total(durations);
+  const auto solve = [&] { return C4System(durations, C4System::Energy::Skip, start).interpolate(keys); };
   RetimeResult r;
-  r.curve = C4System(durations, C4System::Energy::Skip).interpolate(keys);
+  r.curve = solve();
   auto peaks = measure_peaks(r.curve);
   for (int round = 0; round < kLocalRounds; ++round) {
     bool changed = false;
@@ -70,14 +74,15 @@ RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const 
     }
     if (!changed) break;
     r.retimed = true;
-    r.curve = C4System(durations, C4System::Energy::Skip).interpolate(keys);
+    r.curve = solve();
     peaks = measure_peaks(r.curve);
   }
-  const double worst = ratio(overall(peaks), limits);
-  if (worst > 1) {
+  for (int round = 0; round < (start == StartState::Given ? kUniformRoundsGiven : 1); ++round) {
+    const double worst = ratio(overall(peaks), limits);
+    if (worst <= 1) break;
     r.retimed = true;
     for (double& T : durations) T *= worst * kRetimeMargin;
-    r.curve = C4System(durations, C4System::Energy::Skip).interpolate(keys);
+    r.curve = solve();
     peaks = measure_peaks(r.curve);
   }
   r.peak = overall(peaks);

@@ -20,8 +20,10 @@ struct TimeAllocation {
 };
 
 // T_i = max(min_segment_time, L_i / v) with v the nominal speed; the first and last segments
-// get v / (2 a_max) more, the time lost accelerating from and braking to rest at a_max.
-std::vector<double> allocate_times(const KeyMatrix& keys, const TimeAllocation& alloc, const DynamicLimits& limits);
+// get v / (2 a_max) more, the time lost accelerating from and braking to rest at a_max (the
+// first one not when the curve starts in flight, StartState::Given).
+std::vector<double> allocate_times(const KeyMatrix& keys, const TimeAllocation& alloc, const DynamicLimits& limits,
+                                   StartState start = StartState::AtRest);
 
 struct SegmentPeaks {
   double speed = 0;
@@ -41,6 +43,9 @@ struct RetimeResult {
 // Stretches the segments whose peaks exceed the limits (the key points stay, the curve is
 // re-solved), a few rounds; if that does not settle, the whole curve is slowed uniformly,
 // which scales speed by 1/s and acceleration by 1/s^2 exactly, so the limits then hold.
-RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits);
+// With a given start state (keys as C4System's inputs) the start velocity does not scale, so
+// the uniform step repeats a few times; the start state must itself be within the limits.
+RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits,
+                    StartState start = StartState::AtRest);
 
 }  // namespace dronecine::trajectory

@@ -70,9 +70,10 @@ KeyMatrix keys_from(const Problem& p, const KeyMatrix& base, const Eigen::Vector
   return K;
 }
 
-Problem build_problem(const KeyMatrix& keys, const std::vector<Portal>& portals, const Eigen::MatrixXd& Q) {
+// keys: the C4System's inputs (key points, then the start state if given); n segments.
+Problem build_problem(const KeyMatrix& keys, int n, const std::vector<Portal>& portals, const Eigen::MatrixXd& Q) {
   Problem p;
-  const int n = static_cast<int>(keys.rows()) - 1;
+  const int rows = static_cast<int>(keys.rows());
   for (int i = 1; i < n && !portals.empty(); ++i) {
     const Portal& portal = portals[static_cast<size_t>(i)];
     if (portal.radius <= kMinFreeRadius) continue;
@@ -84,16 +85,16 @@ Problem build_problem(const KeyMatrix& keys, const std::vector<Portal>& portals,
   // k_a = base_a + E_a z with base the key points where free ones sit at their centre.
   KeyMatrix base = keys;
   for (const auto& f : p.free) base.row(f.key) = f.centre.transpose();
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(3 * (n + 1), 2 * m);  // axis-major stacking
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(3 * rows, 2 * m);  // axis-major stacking
   for (int j = 0; j < m; ++j)
     for (int a = 0; a < 3; ++a) {
-      E(a * (n + 1) + p.free[static_cast<size_t>(j)].key, 2 * j) = p.free[static_cast<size_t>(j)].e1(a);
-      E(a * (n + 1) + p.free[static_cast<size_t>(j)].key, 2 * j + 1) = p.free[static_cast<size_t>(j)].e2(a);
+      E(a * rows + p.free[static_cast<size_t>(j)].key, 2 * j) = p.free[static_cast<size_t>(j)].e1(a);
+      E(a * rows + p.free[static_cast<size_t>(j)].key, 2 * j + 1) = p.free[static_cast<size_t>(j)].e2(a);
     }
   p.A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
   p.b = Eigen::VectorXd::Zero(2 * m);
   for (int a = 0; a < 3; ++a) {
-    const auto Ea = E.middleRows(a * (n + 1), n + 1);
+    const auto Ea = E.middleRows(a * rows, rows);
     const Eigen::VectorXd qa = Q * base.col(a);
     p.A.noalias() += Ea.transpose() * Q * Ea;
     p.b.noalias() += Ea.transpose() * qa;
@@ -306,6 +307,14 @@ void validate(const std::vector<Vec3>& keys, const std::vector<Portal>& portals,
   positive(s.times.nominal_speed, "nominal_speed");
   positive(s.times.min_segment_time, "min_segment_time");
   positive(s.tolerance, "tolerance");
+  if (!geometry::finite(s.start_velocity)) fail(Status::InvalidArgument, "start_velocity is not finite");
+  if (!geometry::finite(s.start_acceleration)) fail(Status::InvalidArgument, "start_acceleration is not finite");
+  // Within the limits, or no re-timing could bring the curve within them.
+  if (s.start_velocity.norm() > s.limits.max_speed)
+    fail(Status::InvalidArgument, "start_velocity is ", s.start_velocity.norm(), " m/s, above max_speed ", s.limits.max_speed);
+  if (s.start_acceleration.norm() > s.limits.max_acceleration)
+    fail(Status::InvalidArgument, "start_acceleration is ", s.start_acceleration.norm(), " m/s^2, above max_acceleration ",
+         s.limits.max_acceleration);
   if (s.max_iterations < 1 || s.max_iterations > 100000)
     fail(Status::InvalidArgument, "max_iterations must be within 1..100000, got ", s.max_iterations);
   for (size_t i = 1; i + 1 < portals.size(); ++i) {
@@ -326,15 +335,19 @@ void validate(const std::vector<Vec3>& keys, const std::vector<Portal>& portals,
 
 SmoothResult smooth(const std::vector<Vec3>& key_points, const std::vector<Portal>& portals, const SmoothSettings& s) {
   validate(key_points, portals, s);
-  const KeyMatrix keys = to_matrix(key_points);
+  const KeyMatrix positions = to_matrix(key_points);
+  const bool given = !s.start_velocity.isZero(0) || !s.start_acceleration.isZero(0);
+  const StartState start = given ? StartState::Given : StartState::AtRest;
+  const KeyMatrix keys = given ? with_start_state(positions, s.start_velocity, s.start_acceleration) : positions;
+  const int n = static_cast<int>(positions.rows()) - 1;
   SmoothResult r;
-  r.allocated_times = allocate_times(keys, s.times, s.limits);
-  const C4System system(r.allocated_times);
+  r.allocated_times = allocate_times(positions, s.times, s.limits, start);
+  const C4System system(r.allocated_times, C4System::Energy::Compute, start);
   r.jerk_interpolating = system.jerk_integral(keys);
-  r.keys = keys;
+  KeyMatrix inputs = keys;
   r.jerk_optimised = r.jerk_interpolating;
 
-  const Problem problem = build_problem(keys, portals, system.energy());
+  const Problem problem = build_problem(keys, n, portals, system.energy());
   if (s.optimise && !problem.free.empty()) {
     SolveOutcome o = solve_ipopt(problem, s);
     project(problem, o.z);
@@ -344,11 +357,12 @@ SmoothResult smooth(const std::vector<Vec3>& key_points, const std::vector<Porta
     r.iterations = o.iterations;
     // Whatever Ipopt did, never return something worse than where it started.
     if (std::isfinite(J) && J <= problem.objective(problem.z0)) {
-      r.keys = keys_from(problem, keys, o.z);
-      r.jerk_optimised = system.jerk_integral(r.keys);
+      inputs = keys_from(problem, keys, o.z);
+      r.jerk_optimised = system.jerk_integral(inputs);
     }
   }
-  RetimeResult rt = retime(r.keys, r.allocated_times, s.limits);
+  r.keys = inputs.topRows(n + 1);
+  RetimeResult rt = retime(inputs, r.allocated_times, s.limits, start);
   r.curve = std::move(rt.curve);
   r.retimed = rt.retimed;
   r.slowdown = rt.slowdown;

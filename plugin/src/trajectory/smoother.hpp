@@ -7,7 +7,7 @@
 // the key points: each free one is k_i = c_i + u_i e1_i + w_i e2_i, (e1, e2) an orthonormal
 // basis of the portal plane, which makes "in the portal plane" exact by construction; the
 // disk is the inequality u_i^2 + w_i^2 <= r_i^2. Continuity and the zero end velocity and
-// acceleration hold exactly for every iterate because the spline is re-solved, not
+// acceleration (or the given start state) hold exactly for every iterate because the spline is re-solved, not
 // constrained. Gradient, Jacobian and Hessian are exact (the Hessian is constant plus the
 // constraints' diagonal).
 #include <string>
@@ -34,6 +34,11 @@ const char* to_string(SmoothStatus s);
 struct SmoothSettings {
   DynamicLimits limits;
   TimeAllocation times;
+  // The curve's velocity and acceleration at its start (world frame). Zero: it starts at rest,
+  // as in the paper. A drone replanning in flight passes its own, so the new curve leaves the
+  // way it is flying (|velocity| <= max_speed, |acceleration| <= max_acceleration).
+  Vec3 start_velocity = Vec3::Zero();
+  Vec3 start_acceleration = Vec3::Zero();
   bool optimise = true;
   int max_iterations = 100;  // Ipopt iterations; the QCQP typically converges in 10-25
   double tolerance = 1e-6;   // Ipopt's relative convergence tolerance; the objective is scaled to O(1)
