@@ -3,6 +3,7 @@
 // environments. Each benchmark cycles through 32 fixed random queries of its scene.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <random>
@@ -117,6 +118,21 @@ void counters(benchmark::State& st, const World& w, double nodes, double found, 
 
 enum class Queries { Viewpoint, ViewpointSameActors, Random };
 
+// The A* heuristic at the start, computed here from the paper's definitions (not by the
+// planner): D_tau(start, goal), or metres. cost / bound says how loose the heuristic is,
+// which sets how many nodes A* must expand.
+double start_bound(const World& w, const plan::FramingRequest& r) {
+  if (r.metric == plan::Metric::Euclidean) return (r.goal - r.start).norm();
+  const toric::TwoTargets t{r.target_a, r.target_b, r.safety_distance};
+  const auto a = toric::world_to_dts(t, r.start), b = toric::world_to_dts(t, r.goal);
+  const double z_span = w.scene->ceiling_z() - w.scene->floor_z() - 2 * w.map.params().drone_radius;
+  double dt = std::abs(a.theta - b.theta);
+  if (dt > 1) dt = 2 - dt;  // theta is periodic
+  const double two_pi = 2 * geometry::kPi;
+  const double ds = std::hypot((a.alpha - b.alpha) / two_pi, (a.phi - b.phi) / two_pi, dt / two_pi);
+  return std::hypot(ds, (r.start.z() - r.goal.z()) / z_span);
+}
+
 // ViewpointSameActors: the actors stay (only start and goal change), as in the coordinator's
 // tentative plans; the planner then reuses its tau coordinates across plans.
 void BM_Framing(benchmark::State& st, plan::Metric metric, Queries set) {
@@ -139,6 +155,16 @@ void BM_Framing(benchmark::State& st, plan::Metric metric, Queries set) {
   }
   counters(st, w, nodes, found, plans, expansions);
   st.counters["queries"] = static_cast<double>(queries.size());
+  // Outside the timed loop: mean optimal cost over the heuristic at the start.
+  double ratio = 0;
+  int n = 0;
+  for (auto r : queries) {
+    r.metric = metric;
+    const plan::Path p = w.planner.plan_framing({w.map, w.tags, *w.scene}, r);
+    const double bound = start_bound(w, r);
+    if (p.found() && bound > 0) ratio += p.cost / bound, ++n;
+  }
+  st.counters["cost_per_bound"] = n > 0 ? ratio / n : 0;
 }
 
 void BM_Sketch(benchmark::State& st) {
