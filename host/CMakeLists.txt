@@ -9,7 +9,7 @@ else()
   set(_vis INTERFACE)
 endif()
 target_include_directories(dronecine_sim ${_vis} ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dronecine_sim ${_vis} Eigen3::Eigen nlohmann_json::nlohmann_json dronecine)
+target_link_libraries(dronecine_sim ${_vis} Eigen3::Eigen nlohmann_json::nlohmann_json dronecine dronecine_hardware)
 
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # The host uses only the public C header (plus sim and hardware, which are host-side).

@@ -1,4 +1,4 @@
-// dronecine-host fly SCENARIO.json (--drones IP[,IP...] | --emulate [--count N])
+// dronecine-host fly SCENARIO.json (--drones IP[,IP...] | --emulate [--count N] [--first-order-airframe])
 //                  [--tracker udp://[HOST:]PORT | replay:FILE.csv|FILE.bvh] [-o OUTDIR]
 // Flies real AR.Drone 2.0s (or loopback emulators) through connect -> trim -> take off ->
 // fly -> land under the safety supervisor, and records telemetry.csv + fly_report.json.
@@ -32,7 +32,7 @@ namespace hw = dronecine::hw;
 
 struct FlyOptions {
   std::string scenario, drones, tracker, out = "out/fly", replay_offset = "0,0,0";
-  bool emulate = false;
+  bool emulate = false, first_order = false;
   int count = 0;
   double duration = 5.0, rate = 50.0;
 };
@@ -93,11 +93,9 @@ std::unique_ptr<hw::TrackerSource> make_tracker(const std::string& spec, const s
 }
 
 // Emulated drones start on the floor, spread along x from the fence's corner.
-void add_emulators(Fleet& f, int count, const hw::SafetyConfig& fence) {
+void add_emulators(Fleet& f, int count, const hw::SafetyConfig& fence, bool first_order) {
   for (int i = 0; i < count; ++i) {
-    hw::EmulatorConfig ec;
-    ec.start_position = emulator_start(fence, i);
-    f.emulators.push_back(std::make_unique<hw::ArDroneEmulator>(ec));
+    f.emulators.push_back(make_emulator(fence, i, first_order));
     hw::LinkConfig lc;
     lc.drone_ip = lc.local_ip = "127.0.0.1";
     lc.at_port = f.emulators.back()->at_port();
@@ -125,7 +123,7 @@ Fleet make_fleet(const FlyOptions& o, const Scenario& sc, const hw::SafetyConfig
   Fleet f;
   if (o.emulate) {
     const int n = o.count > 0 ? o.count : std::max<int>(1, static_cast<int>(sc.doc.value("drones", nlohmann::json::array()).size()));
-    add_emulators(f, n, fence);
+    add_emulators(f, n, fence, o.first_order);
     std::vector<const hw::ArDroneEmulator*> raw;
     for (auto& e : f.emulators) raw.push_back(e.get());
     f.drone_tracker = std::make_unique<hw::EmulatorTrackerSource>(raw);
@@ -287,6 +285,8 @@ const Register reg{{"fly", "Fly real AR.Drone 2.0s (or loopback emulators) throu
                       app.add_option("--drones", o->drones, "AR.Drone IPs, comma separated");
                       app.add_flag("--emulate", o->emulate, "fly loopback emulators instead of drones");
                       app.add_option("--count", o->count, "emulated drones (default: the scenario's drones, or 1)");
+                      app.add_flag("--first-order-airframe", o->first_order,
+                                   "emulated drones fly the emulator's own first-order airframe instead of the simulator's quadrotor");
                       app.add_option("--tracker", o->tracker, "udp://[HOST:]PORT or replay:FILE (.csv, .bvh)");
                       app.add_option("--replay-offset", o->replay_offset, "X,Y,Z added to replayed positions (m)");
                       app.add_option("--duration", o->duration, "seconds in the Flying phase");

@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/sim_airframe.hpp"
+
 namespace host {
 
 dc_drone_state drone_state_of(const hw::DroneView& v) {
@@ -60,6 +62,22 @@ hw::SafetyConfig fence_from_scene(const Context& ctx) {
 
 Eigen::Vector3d emulator_start(const hw::SafetyConfig& fence, int i) {
   return fence.geofence.min + Eigen::Vector3d(1.0 + 1.5 * i, 1.0, 0);
+}
+
+std::unique_ptr<hw::ArDroneEmulator> make_emulator(const hw::SafetyConfig& fence, int i, bool first_order) {
+  hw::EmulatorConfig ec;
+  ec.start_position = emulator_start(fence, i);
+  if (first_order) return std::make_unique<hw::ArDroneEmulator>(ec);
+  // The quadrotor's lags and drag are the controller's design model, as in `run`; its limits
+  // are those of the emulated AR.Drone's factory configuration (12 deg, 0.7 m/s, 100 deg/s),
+  // which the controller does not know exactly, as with a real drone.
+  const hw::FirstOrderQuadrotorParams factory;
+  auto params = dronecine::sim::params_from(dc_default_controller_settings());
+  params.max_tilt = factory.max_tilt;
+  params.max_vertical_speed = factory.max_vertical_speed;
+  params.max_yaw_rate = factory.max_yaw_rate;
+  params.floor_z = ec.start_position.z();
+  return std::make_unique<hw::ArDroneEmulator>(ec, std::make_unique<dronecine::sim::SimAirframe>(params));
 }
 
 }  // namespace host

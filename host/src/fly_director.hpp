@@ -4,12 +4,14 @@
 // poses and the drones' own navdata attitude go in as dc_drone_state, and the commands come
 // out as hw::Motion for the FlightSequencer, whose safety supervisor has the last word.
 // Shared by cmd_fly.cpp and tests/host/fly_test.cpp, so the test flies what the host flies.
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "command.hpp"
+#include "dronecine_hw/ardrone_emulator.hpp"
 #include "dronecine_hw/flight_sequencer.hpp"
 #include "dronecine_hw/safety.hpp"
 #include "run_loop.hpp"
@@ -40,5 +42,10 @@ hw::SafetyConfig fence_from_scene(const Context& ctx);
 // Where `fly --emulate` puts emulated drone i: on the floor, spread along x by 1.5 m from
 // one metre inside the fence's corner.
 Eigen::Vector3d emulator_start(const hw::SafetyConfig& fence, int i);
+
+// Emulated drone i of `fly --emulate` at emulator_start(fence, i), on its own pair of loopback
+// ports. It flies the simulator's quadrotor (sim::SimAirframe with the controller's design
+// model, as `run` does), or with first_order the emulator's own simpler airframe.
+std::unique_ptr<hw::ArDroneEmulator> make_emulator(const hw::SafetyConfig& fence, int i, bool first_order = false);
 
 }  // namespace host

@@ -60,16 +60,15 @@ struct EmulatedFlight {
   std::vector<FlyingTrace> trace;
   std::vector<std::string> phases;  // the phases seen, in order
 
-  EmulatedFlight(const std::string& file, const std::string& tag, double fly_seconds)
+  // first_order: the emulator's own airframe instead of the simulator's quadrotor.
+  EmulatedFlight(const std::string& file, const std::string& tag, double fly_seconds, bool first_order = false)
       : sc(sample(file, tag)), run(ctx, sc, /*quiet=*/true, /*simulate=*/false), fence(fence_from_scene(ctx)) {
     // As cmd_fly's make_fleet: one emulator per scenario drone, started where `fly --emulate`
     // starts them, each on its own pair of loopback ports.
     std::vector<const hw::ArDroneEmulator*> raw;
     std::vector<hw::ArDroneLink*> lp;
     for (int i = 0; i < static_cast<int>(run.drones().size()); ++i) {
-      hw::EmulatorConfig ec;
-      ec.start_position = emulator_start(fence, i);
-      emulators.push_back(std::make_unique<hw::ArDroneEmulator>(ec));
+      emulators.push_back(make_emulator(fence, i, first_order));
       hw::LinkConfig lc;
       lc.drone_ip = lc.local_ip = "127.0.0.1";
       lc.at_port = emulators.back()->at_port();
@@ -209,6 +208,13 @@ void expect_clean_flight(EmulatedFlight& f) {
 TEST(Fly, DefaultScenarioFliesThroughTheDirectorOnLoopback) {
   // 7.5 s of Flying: the scenario's first request (t = 0) throughout, before its t = 8 one.
   EmulatedFlight f("default.json", "fly", 7.5);
+  ASSERT_EQ(f.emulators.size(), 1u);
+  expect_clean_flight(f);
+}
+
+// The emulator's standalone first-order airframe (`fly --emulate --first-order-airframe`).
+TEST(Fly, DefaultScenarioFliesOnTheFirstOrderAirframeToo) {
+  EmulatedFlight f("default.json", "fly_first_order", 7.5, /*first_order=*/true);
   ASSERT_EQ(f.emulators.size(), 1u);
   expect_clean_flight(f);
 }
