@@ -96,10 +96,7 @@ std::unique_ptr<hw::TrackerSource> make_tracker(const std::string& spec, const s
 void add_emulators(Fleet& f, int count, const hw::SafetyConfig& fence, bool first_order) {
   for (int i = 0; i < count; ++i) {
     f.emulators.push_back(make_emulator(fence, i, first_order));
-    hw::LinkConfig lc;
-    lc.drone_ip = lc.local_ip = "127.0.0.1";
-    lc.at_port = f.emulators.back()->at_port();
-    lc.navdata_port = f.emulators.back()->navdata_port();
+    const hw::LinkConfig lc = loopback_link(*f.emulators.back());
     f.links.push_back(std::make_unique<hw::ArDroneLink>(lc));
     f.names.push_back("emulator 127.0.0.1:" + std::to_string(lc.at_port));
   }

@@ -80,4 +80,12 @@ std::unique_ptr<hw::ArDroneEmulator> make_emulator(const hw::SafetyConfig& fence
   return std::make_unique<hw::ArDroneEmulator>(ec, std::make_unique<dronecine::sim::SimAirframe>(params));
 }
 
+hw::LinkConfig loopback_link(const hw::ArDroneEmulator& emulator) {
+  hw::LinkConfig lc;
+  lc.drone_ip = lc.local_ip = "127.0.0.1";
+  lc.at_port = emulator.at_port();
+  lc.navdata_port = emulator.navdata_port();
+  return lc;
+}
+
 }  // namespace host

@@ -12,6 +12,7 @@
 
 #include "command.hpp"
 #include "dronecine_hw/ardrone_emulator.hpp"
+#include "dronecine_hw/ardrone_link.hpp"
 #include "dronecine_hw/flight_sequencer.hpp"
 #include "dronecine_hw/safety.hpp"
 #include "run_loop.hpp"
@@ -47,5 +48,7 @@ Eigen::Vector3d emulator_start(const hw::SafetyConfig& fence, int i);
 // ports. It flies the simulator's quadrotor (sim::SimAirframe with the controller's design
 // model, as `run` does), or with first_order the emulator's own simpler airframe.
 std::unique_ptr<hw::ArDroneEmulator> make_emulator(const hw::SafetyConfig& fence, int i, bool first_order = false);
+// The link to an emulator on loopback.
+hw::LinkConfig loopback_link(const hw::ArDroneEmulator& emulator);
 
 }  // namespace host

@@ -69,11 +69,7 @@ struct EmulatedFlight {
     std::vector<hw::ArDroneLink*> lp;
     for (int i = 0; i < static_cast<int>(run.drones().size()); ++i) {
       emulators.push_back(make_emulator(fence, i, first_order));
-      hw::LinkConfig lc;
-      lc.drone_ip = lc.local_ip = "127.0.0.1";
-      lc.at_port = emulators.back()->at_port();
-      lc.navdata_port = emulators.back()->navdata_port();
-      links.push_back(std::make_unique<hw::ArDroneLink>(lc));
+      links.push_back(std::make_unique<hw::ArDroneLink>(loopback_link(*emulators.back())));
       raw.push_back(emulators.back().get());
       lp.push_back(links.back().get());
     }
