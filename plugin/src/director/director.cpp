@@ -63,6 +63,52 @@ Id Director::add_drone(const DroneSpec& spec, const DroneState& initial) {
 
 void Director::remove_drone(Id id) { drones_.remove(id); }
 
+void validate(const DirectorSettings& s) {
+  const auto positive = [](double v, const char* name, const char* unit) {
+    if (!(v > 0 && std::isfinite(v))) fail(Status::InvalidArgument, name, " must be > 0 ", unit, ", got ", v);
+  };
+  const auto non_negative = [](double v, const char* name, const char* unit) {
+    if (!(v >= 0 && std::isfinite(v))) fail(Status::InvalidArgument, name, " must be >= 0 ", unit, ", got ", v);
+  };
+  positive(s.replan_distance, "replan_distance", "metres");
+  non_negative(s.min_replan_interval, "min_replan_interval", "seconds");
+  if (!(s.framing_speed_fraction > 0 && s.framing_speed_fraction <= 1))
+    fail(Status::InvalidArgument, "framing_speed_fraction must be in (0, 1], got ", s.framing_speed_fraction);
+  non_negative(s.end_capture, "end_capture", "metres");
+  non_negative(s.exclusion_time, "exclusion_time", "seconds");
+  non_negative(s.drone_clearance, "drone_clearance", "metres");
+  non_negative(s.fallback_grace, "fallback_grace", "seconds");
+  non_negative(s.coordination_tolerance, "coordination_tolerance", "(metres and radians)");
+  non_negative(s.fallback_region_margin, "fallback_region_margin", "metres");
+  non_negative(s.lead_in_min_distance, "lead_in_min_distance", "metres");
+  if (!(s.max_screen_x > 0 && s.max_screen_x <= 1))
+    fail(Status::InvalidArgument, "max_screen_x must be in (0, 1], got ", s.max_screen_x);
+  if (!(std::abs(s.single_target_screen_y) <= 1))
+    fail(Status::InvalidArgument, "single_target_screen_y must be in [-1, 1], got ", s.single_target_screen_y);
+  if (!(s.standby_screen_x >= 0 && s.standby_screen_x <= 1))
+    fail(Status::InvalidArgument, "standby_screen_x must be in [0, 1], got ", s.standby_screen_x);
+  positive(s.frustum_far_clip, "frustum_far_clip", "metres");
+  if (s.planner_threads < 1 || s.planner_threads > kMaxPlannerThreads)
+    fail(Status::InvalidArgument, "planner_threads must be in [1, ", kMaxPlannerThreads, "], got ", s.planner_threads);
+}
+
+Director::~Director() = default;
+
+void Director::set_settings(const DirectorSettings& s) {
+  validate(s);
+  if (workers_ && (s.planner_threads != workers_->threads() || s.synchronous)) {
+    // Plans in flight would land under other rules: ask them again under the new ones.
+    workers_.reset();
+    drones_.for_each([&](Id, Drone& d) {
+      if (d.pending_ticket == 0) return;
+      d.pending_ticket = 0;
+      d.needs_plan = true;
+      ++plan_stats_.discarded;
+    });
+  }
+  settings_ = s;
+}
+
 Id Director::add_target(const Target& t) {
   if (!geometry::finite(t.position) || !std::isfinite(t.yaw) || !geometry::finite(t.velocity))
     fail(Status::InvalidArgument, "target pose is not finite");
@@ -149,6 +195,7 @@ void Director::request_hold(Id id) {
   d.follower.reset();
   d.curve.reset();
   d.path = {};
+  d.pending_ticket = 0;  // a plan still running for the last request is dropped when it lands
 }
 
 void Director::set_speed_input(Id id, double speed) {
@@ -202,6 +249,28 @@ void Director::set_framing_library(framing::FramingLibrary lib) {
   coord_stats_ = {};
 }
 
+std::vector<roadmap::ConvexRegion> Director::plan_regions(Id self, bool slave) const {
+  // Every drone plans around the others (a box of both radii plus a margin about each), and
+  // slaves also around the master's shot (section 7.3, figure 10).
+  std::vector<roadmap::ConvexRegion> regions;
+  if (slave)
+    if (auto f = master_frustum_region()) regions.push_back(*f);
+  const Drone& me = drones_.get(self);
+  drones_.for_each([&](Id other, const Drone& o) {
+    if (other == self) return;
+    const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
+    roadmap::ConvexRegion box;
+    for (int axis = 0; axis < 3; ++axis) {
+      Vec3 n = Vec3::Zero();
+      n[axis] = 1;
+      box.planes.push_back({n, o.state.position[axis] + h});
+      box.planes.push_back({-n, -(o.state.position[axis] - h)});
+    }
+    regions.push_back(box);
+  });
+  return regions;
+}
+
 void Director::step(const World& world, double dt, const std::vector<Tracked>& tracked) {
   if (!(dt > 0 && dt <= 1.0)) fail(Status::InvalidArgument, "dt must be in (0, 1] seconds, got ", dt);
   for (size_t i = 0; i < tracked.size(); ++i)
@@ -211,74 +280,111 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
     Drone& d = drones_.get(t.id);
     d.state = t.state;
   }
+  receive_plans();
   const bool tagged = world.map && world.tags && world.scene;
-  // Every drone plans around the others (a box of both radii plus a margin about each), and
-  // slaves also around the master's shot (section 7.3, figure 10).
-  const auto plan_regions = [&](Id self, bool slave) {
-    std::vector<roadmap::ConvexRegion> regions;
-    if (slave)
-      if (auto f = master_frustum_region()) regions.push_back(*f);
-    const Drone& me = drones_.get(self);
-    drones_.for_each([&](Id other, const Drone& o) {
-      if (other == self) return;
-      const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
-      roadmap::ConvexRegion box;
-      for (int axis = 0; axis < 3; ++axis) {
-        Vec3 n = Vec3::Zero();
-        n[axis] = 1;
-        box.planes.push_back({n, o.state.position[axis] + h});
-        box.planes.push_back({-n, -(o.state.position[axis] - h)});
-      }
-      regions.push_back(box);
-    });
+  const auto update = [&](Id id, Drone& d, bool slave) {
     if (tagged) {
-      world.tags->set_regions(std::move(regions));
+      world.tags->set_regions(plan_regions(id, slave));
       world.tags->update(*world.map, world.scene->obstacles());
     }
+    update_drone(world, id, d, dt);
   };
   // The master first: the slaves plan around where it films from.
   drones_.for_each([&](Id id, Drone& d) {
-    if (d.spec.role != Role::Master) return;
-    plan_regions(id, false);
-    update_drone(world, d, dt);
+    if (d.spec.role == Role::Master) update(id, d, false);
   });
   coordinate_slaves(world);
   drones_.for_each([&](Id id, Drone& d) {
-    if (d.spec.role == Role::Master) return;
-    plan_regions(id, true);
-    update_drone(world, d, dt);
+    if (d.spec.role != Role::Master) update(id, d, true);
   });
   if (tagged) {
     world.tags->set_regions({});
     world.tags->update(*world.map, world.scene->obstacles());
   }
+  // Plans that landed for drones removed, held or re-asked meanwhile.
+  plan_stats_.discarded += static_cast<int64_t>(received_.size());
+  received_.clear();
+  plan_stats_.pending = 0;
+  drones_.for_each([&](Id, const Drone& d) { plan_stats_.pending += d.pending_ticket != 0; });
 }
 
-void Director::update_drone(const World& w, Drone& d, double dt) {
+bool Director::path_still_valid(const World& w, const Drone& d) const {
+  // Only the part still ahead matters: a moving obstacle behind the drone is no reason to replan.
+  const auto validity = plan::check_path(plan::PlanInputs{*w.map, *w.tags, *w.scene}, d.path);
+  if (validity.valid) return true;
+  const double done = d.follower ? d.follower->last().closest_u / std::max(1e-9, d.follower->last().length) : 0.0;
+  const double bad_at = static_cast<double>(validity.first_bad_segment + 1) / std::max<size_t>(1, d.path.points.size() - 1);
+  return bad_at < done;
+}
+
+void Director::update_drone(const World& w, Id id, Drone& d, double dt) {
   d.out.replanned = false;
   d.out.planning_ms = d.out.smoothing_ms = 0;
   d.out.mode = d.mode;
   d.since_plan += dt;
   for (auto it = d.excluded_framings.begin(); it != d.excluded_framings.end();)
     it = (it->second -= dt) <= 0 ? d.excluded_framings.erase(it) : std::next(it);
+  // An asynchronous plan for this request landed: take it up before deciding anything else.
+  for (auto it = received_.begin(); it != received_.end(); ++it)
+    if (it->drone == id && it->ticket == d.pending_ticket) {
+      d.pending_ticket = 0;
+      ++plan_stats_.adopted;
+      if (it->error != Status::Ok && !plan_error_)
+        plan_error_.emplace(it->error, "the plan for drone {index " + std::to_string(id.index) +
+                                           "} failed on a planning worker: " + it->error_message);
+      adopt(d, std::move(*it));
+      received_.erase(it);
+      break;
+    }
   if (d.mode == Mode::Framing) {
     d.out.viewpoint = viewpoint(d);
     const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&
                             d.since_plan >= settings_.min_replan_interval;
     if (goal_moved) d.needs_plan = true;
   }
+  // A path about to be replaced by a pending plan is not worth re-checking.
   if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
-      !d.needs_plan && d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until)) {
-    // Only the part still ahead matters: a moving obstacle behind the drone is no reason to replan.
-    const auto validity = plan::check_path(plan::PlanInputs{*w.map, *w.tags, *w.scene}, d.path);
-    if (!validity.valid) {
-      const double done = d.follower ? d.follower->last().closest_u / std::max(1e-9, d.follower->last().length) : 0.0;
-      const double bad_at = static_cast<double>(validity.first_bad_segment + 1) / std::max<size_t>(1, d.path.points.size() - 1);
-      if (bad_at >= done) d.needs_plan = true;
+      !d.needs_plan && d.pending_ticket == 0 &&
+      d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until) && !path_still_valid(w, d))
+    d.needs_plan = true;
+  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) request_plan(w, id, d);
+  d.out.plan_pending = d.pending_ticket != 0;
+  follow(w, d, dt);
+}
+
+void Director::submit_plan(const World& w, PlanJob job) {
+  ++plan_stats_.requested;
+  if (!workers_) workers_ = std::make_unique<PlanWorkers>(settings_.planner_threads);
+  PlanSnapshot snap;
+  // The obstacles as they are now: the engine thread may move them while the worker plans.
+  if (w.scene) snap.scene = std::make_shared<const scene::Scene>(*w.scene);
+  if (w.map && w.tags && w.scene) {
+    // Without an owner the caller keeps the roadmap alive (World::map_owner): alias, no ownership.
+    snap.map = w.map_owner ? w.map_owner : std::shared_ptr<const roadmap::Roadmap>(std::shared_ptr<void>(), w.map);
+    snap.regions = w.tags->regions();
+  }
+  if (workers_->submit(std::move(job), std::move(snap))) ++plan_stats_.superseded;
+}
+
+void Director::receive_plans() {
+  if (!workers_) return;
+  workers_->take_finished(received_);
+  // A result whose ticket is no longer what its drone waits for was overtaken by a newer request.
+  for (auto it = received_.begin(); it != received_.end();) {
+    const bool wanted = drones_.contains(it->drone) && drones_.get(it->drone).pending_ticket == it->ticket;
+    if (!wanted && drones_.contains(it->drone) && drones_.get(it->drone).pending_ticket > it->ticket) {
+      ++plan_stats_.superseded;
+      it = received_.erase(it);
+    } else {
+      ++it;
     }
   }
-  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) plan(w, d);
-  follow(w, d, dt);
+}
+
+std::optional<Error> Director::take_plan_error() {
+  std::optional<Error> e;
+  e.swap(plan_error_);
+  return e;
 }
 
 }  // namespace dronecine::director

@@ -3,9 +3,13 @@
 // its path and trajectory, replanning when the remaining path would collide with a moving
 // obstacle or when the targets moved enough to change the framing goal, and the command
 // that steers it along its trajectory.
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "director/drone.hpp"
+#include "director/plan_job.hpp"
+#include "director/plan_workers.hpp"
 #include "coordinate/coordinator.hpp"
 #include "framing/framing_library.hpp"
 #include "plan/planner.hpp"
@@ -45,15 +49,34 @@ struct DirectorSettings {
   // 0.1 m is a seventh of replan_distance and 0.1 rad well inside the 12-degree frustum margin,
   // so no decision the coordinator makes can change in between.
   double coordination_tolerance = 0.1;
+  // A fallback plan (section 6.1's regions are blocking it) drops the regions that come within
+  // two drone radii plus this much air of its start or goal (metres): the drone is already
+  // inside them or has to end next to them, and half a metre is the clearance above.
+  double fallback_region_margin = 0.5;
+  // A sketch starting closer than this to the drone needs no lead-in path (metres): the
+  // smoother merges key points that close anyway.
+  double lead_in_min_distance = 0.05;
+  // Screen layouts the coordinator gives slaves (normalised screen units, section 7.1).
+  // Two-target framings keep each target within this |x|: nearer the edge the body is cut.
+  double max_screen_x = 0.9;
+  // One-target framings put the head this far above the centre (headroom).
+  double single_target_screen_y = 0.15;
+  // A slave standing by outside the shot keeps two targets at -x and +x (one: head as above).
+  double standby_screen_x = 0.3;
+  // The master's shot, as a region the slaves plan around, ends this far away (metres):
+  // beyond the studio's size tagging would only block the roadmap.
+  double frustum_far_clip = 40.0;
+  // Planning off the engine thread (DESIGN.md, C ABI): false plans and smooths on worker
+  // threads while dc_step keeps flying the current curve; true plans inside step, bit for bit
+  // as before, for tests and deterministic replay.
+  bool synchronous = false;
+  // Worker threads for asynchronous plans: one keeps planning off the frame without taking
+  // a second core from the engine; more help only when several drones replan at once.
+  int planner_threads = 1;
 };
-
-// What a step reads besides the drones: the static scene with its obstacles, and the
-// roadmap with its tags (nullptr: no roadmap, requests then fly straight lines if free).
-struct World {
-  const scene::Scene* scene = nullptr;
-  const roadmap::Roadmap* map = nullptr;
-  roadmap::Tags* tags = nullptr;
-};
+void validate(const DirectorSettings& s);
+// More threads than this only queue for the same cores.
+constexpr int kMaxPlannerThreads = 16;
 
 struct Tracked {
   Id id;
@@ -89,7 +112,23 @@ class Director {
   template <typename F>
   void for_each_drone(F&& f) { drones_.for_each(f); }
 
-  DirectorSettings& settings() { return settings_; }
+  const DirectorSettings& settings() const { return settings_; }
+  // Validates and applies; a new planner_threads restarts the workers (plans already
+  // running finish first, queued ones are asked again by their drones).
+  void set_settings(const DirectorSettings& s);
+  ~Director();
+
+  struct PlanningStats {
+    int64_t requested = 0;   // plans asked for
+    int64_t adopted = 0;     // plans whose result a drone took up (found or not)
+    int64_t superseded = 0;  // dropped: a newer request of the same drone came first
+    int64_t discarded = 0;   // dropped: the drone was removed, held or restarted meanwhile
+    int32_t pending = 0;     // drones waiting for a plan now
+  };
+  const PlanningStats& planning_stats() const { return plan_stats_; }
+  // The first error an asynchronous plan threw since the last call (Status::Ok: none),
+  // reported by dc_step after its outputs are written.
+  std::optional<Error> take_plan_error();
 
   // Multi-drone coordination (section 7): with a framing library, slaves are assigned
   // framings around the master's targets by min-conflict, then kept by local repair.
@@ -110,12 +149,34 @@ class Director {
 
  private:
   void check_view(const ViewRequest& v) const;
-  void update_drone(const World& w, Drone& d, double dt);
-  void plan(const World& w, Drone& d);
+  void update_drone(const World& w, Id id, Drone& d, double dt);
+  bool path_still_valid(const World& w, const Drone& d) const;
+  // Planning, in the order a request goes through it (director_motion.cpp, plan_job.cpp).
+  PlanJob plan_job(Id id, const Drone& d) const;
+  void request_plan(const World& w, Id id, Drone& d);
+  void submit_plan(const World& w, PlanJob job);
+  void receive_plans();
+  void adopt(Drone& d, PlanOutcome o);
+  void start_follower(Drone& d);
   void follow(const World& w, Drone& d, double dt);
   void orient(Drone& d, const Vec3& eye);
+  // The regions a drone plans around: the other drones' boxes and, for slaves, the master's shot.
+  std::vector<roadmap::ConvexRegion> plan_regions(Id self, bool slave) const;
+  // Coordination (director_coordination.cpp), in the order coordinate_slaves runs it.
   void coordinate_slaves(const World& w);
   std::optional<roadmap::ConvexRegion> master_frustum_region() const;
+  std::vector<coordinate::CoordDrone> coordination_drones(std::vector<Id>& ids) const;
+  bool coordination_unchanged(const std::vector<Id>& ids, const std::vector<coordinate::CoordDrone>& cds,
+                              const Drone& master);
+  std::vector<int> assign_framings(const coordinate::CoordinationProblem& problem,
+                                   const std::vector<coordinate::CoordDrone>& cds);
+  void record_conflicts(const coordinate::CoordinationProblem& problem, const std::vector<int>& assignment,
+                        const std::vector<Id>& ids);
+  void apply_assignment(const coordinate::CoordinationProblem& problem, const std::vector<int>& assignment,
+                        const std::vector<Id>& ids, const std::vector<coordinate::CoordDrone>& cds, const Drone& master);
+  void take_framing(Drone& d, const coordinate::Candidate& cand, const Drone& master, bool changed);
+  void stand_by_outside(Drone& d, const coordinate::Candidate& cand, const Drone& master, bool changed);
+  void stand_by_here(Drone& d, bool changed);
 
   common::SlotMap<Drone> drones_{"drone"};
   common::SlotMap<Target> targets_{"target"};
@@ -125,6 +186,12 @@ class Director {
   coordinate::CoordinationSettings coord_settings_;
   CoordinationStats coord_stats_;
   std::vector<double> coord_key_;  // what the last coordination was computed from
+  uint64_t plan_tickets_ = 0;      // last ticket handed to a plan request
+  PlanningStats plan_stats_;
+  std::vector<PlanOutcome> received_;
+  std::optional<Error> plan_error_;  // asynchronous plans that landed, taken up this step
+  // Last member, so it is destroyed first: its threads are joined before anything else goes.
+  std::unique_ptr<PlanWorkers> workers_;
 };
 
 }  // namespace dronecine::director

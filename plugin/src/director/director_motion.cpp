@@ -1,7 +1,7 @@
-// The director's motion pipeline for one drone: plan on the roadmap, smooth into a C4
-// curve, follow it time-free, orient the camera with Algorithm 1, and the LQR command.
+// The director's motion pipeline for one drone: ask for a plan (run_plan, inline or on a
+// worker), take up its curve, follow it time-free, orient the camera with Algorithm 1, and
+// the LQR command.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "director/director.hpp"
@@ -10,172 +10,78 @@
 
 namespace dronecine::director {
 
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Portal disks of the path's interior points (endpoints are pinned: radius 0).
-std::vector<trajectory::Portal> portals_of(const roadmap::Roadmap* map, const plan::Path& path) {
-  std::vector<trajectory::Portal> out(path.points.size());
-  for (size_t i = 0; i < path.points.size(); ++i) {
-    out[i].centre = path.points[i];
-    const int32_t node = path.nodes.size() == path.points.size() ? path.nodes[i] : -1;
-    if (map && node >= 0 && i > 0 && i + 1 < path.points.size()) {
-      const auto& p = map->portals()[node];
-      out[i] = {p.centre, p.normal, p.radius};
-    }
-  }
-  return out;
-}
-
-// Drops consecutive duplicates: the smoother needs distinct key points.
-void dedupe(plan::Path& path) {
-  plan::Path out = path;
-  out.points.clear();
-  out.nodes.clear();
-  for (size_t i = 0; i < path.points.size(); ++i) {
-    if (!out.points.empty() && (path.points[i] - out.points.back()).norm() < 1e-3) continue;
-    out.points.push_back(path.points[i]);
-    out.nodes.push_back(i < path.nodes.size() ? path.nodes[i] : -1);
-  }
-  path = std::move(out);
-}
-
-plan::Path straight_line(const World& w, const Vec3& a, const Vec3& b, double radius) {
-  plan::Path p;
-  const bool free = !w.scene || plan::segment_free(*w.scene, a, b, radius);
-  p.status = free ? plan::PlanStatus::Exact : plan::PlanStatus::NoPath;
-  if (free) {
-    p.points = {a, b};
-    p.nodes = {plan::kStartNode, plan::kGoalNode};
-    p.length = (b - a).norm();
-  }
-  return p;
-}
-
-}  // namespace
-
-void Director::plan(const World& w, Drone& d) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const Vec3 start = d.state.position;
-  roadmap::MotionState motion;
-  motion.position = start;
-  motion.velocity = d.state.velocity;
-  motion.max_speed = d.spec.limits.max_speed;
-  motion.max_acceleration = d.spec.limits.max_acceleration;
-  plan::Path path;
-  d.skip_check_until = 0;
-  const bool have_map = w.map && w.tags && w.scene;
+PlanJob Director::plan_job(Id id, const Drone& d) const {
+  PlanJob job;
+  job.drone = id;
+  job.mode = d.mode;
+  job.start = d.state.position;
+  job.motion.position = d.state.position;
+  job.motion.velocity = d.state.velocity;
+  job.motion.max_speed = d.spec.limits.max_speed;
+  job.motion.max_acceleration = d.spec.limits.max_acceleration;
+  job.radius = d.spec.radius;
+  job.limits = d.spec.limits;
+  job.safety_distance = d.spec.model.safety_distance;
+  job.fallback_region_margin = settings_.fallback_region_margin;
+  job.lead_in_min_distance = settings_.lead_in_min_distance;
+  job.framing = d.assigned_viewpoint ? d.out.framing : -1;
   if (d.mode == Mode::Framing) {
-    const Vec3 goal = d.out.viewpoint;
-    if (have_map) {
-      plan::FramingRequest req;
-      req.start = start;
-      req.goal = goal;
-      req.target_count = d.view.target_count;
-      req.target_a = targets_.get(d.view.targets[0]).position;
-      req.target_yaw = targets_.get(d.view.targets[0]).yaw;
-      req.target_b = d.view.target_count == 2 ? targets_.get(d.view.targets[1]).position : req.target_a;
-      req.safety_distance = d.spec.model.safety_distance;
-      req.occlusion_weight = d.view.occlusion_weight;
-      req.motion = motion;
-      path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
-      const bool failed = path.status == plan::PlanStatus::NoPath || path.status == plan::PlanStatus::InvalidStart ||
-                          path.status == plan::PlanStatus::InvalidGoal;
-      if (failed && !w.tags->regions().empty()) {
-        // A drone that starts inside a region (the master's frustum, another drone's box),
-        // or whose goal touches one, still has to move: plan again without exactly those
-        // regions, and give the path time to leave them before re-checking it.
-        const auto regions = w.tags->regions();
-        std::vector<roadmap::ConvexRegion> kept;
-        const auto inside = [](const roadmap::ConvexRegion& r, const Vec3& p, double margin) {
-          for (const auto& pl : r.planes)
-            if (pl.normal.dot(p) > pl.offset + margin) return false;
-          return true;
-        };
-        const double margin = 2 * d.spec.radius + 0.5;
-        for (const auto& r : regions)
-          if (!inside(r, start, margin) && !inside(r, goal, margin)) kept.push_back(r);
-        w.tags->set_regions(kept);
-        w.tags->update(*w.map, w.scene->obstacles());
-        path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
-        w.tags->set_regions(regions);
-        w.tags->update(*w.map, w.scene->obstacles());
-        d.skip_check_until = settings_.fallback_grace;
-      }
-    } else {
-      path = straight_line(w, start, goal, d.spec.radius);
-    }
-    d.planned_viewpoint = goal;
+    job.goal = d.out.viewpoint;
+    job.target_count = d.view.target_count;
+    const Target& a = targets_.get(d.view.targets[0]);
+    job.target_a = a.position;
+    job.target_yaw = a.yaw;
+    job.target_b = d.view.target_count == 2 ? targets_.get(d.view.targets[1]).position : a.position;
+    job.occlusion_weight = d.view.occlusion_weight;
   } else {
-    if (have_map) {
-      plan::SketchRequest req;
-      req.motion = motion;
-      const plan::PlanInputs in{*w.map, *w.tags, *w.scene};
-      plan::Path sk = planner_.plan_sketch(in, d.sketch, req);
-      if (sk.found()) {
-        // A lead-in path from where the drone is to where the sketch path starts (paper fig. 5).
-        plan::FramingRequest lead;
-        lead.start = start;
-        lead.goal = sk.points.front();
-        lead.metric = plan::Metric::Euclidean;
-        lead.target_count = 1;
-        lead.target_a = lead.target_b = sk.points.front();
-        lead.occlusion_weight = 0;
-        lead.motion = motion;
-        plan::Path in_path = (start - sk.points.front()).norm() < 0.05 ? plan::Path{} : planner_.plan_framing(in, lead);
-        if (in_path.found()) {
-          in_path.points.insert(in_path.points.end(), sk.points.begin() + 1, sk.points.end());
-          in_path.nodes.insert(in_path.nodes.end(), sk.nodes.begin() + 1, sk.nodes.end());
-          in_path.status = sk.status;
-          path = std::move(in_path);
-        } else {
-          path = std::move(sk);
-          path.points.insert(path.points.begin(), start);
-          path.nodes.insert(path.nodes.begin(), plan::kStartNode);
-        }
-      } else {
-        path = std::move(sk);
-      }
-    } else {
-      path.status = plan::PlanStatus::Exact;
-      path.points = d.sketch;
-      path.points.insert(path.points.begin(), start);
-      path.nodes.assign(path.points.size(), -1);
-    }
+    job.sketch = d.sketch;
   }
-  d.out.planning_ms += ms_since(t0);
-  d.out.plan_status = path.status;
+  return job;
+}
+
+void Director::request_plan(const World& w, Id id, Drone& d) {
+  PlanJob job = plan_job(id, d);
+  job.ticket = ++plan_tickets_;
+  d.skip_check_until = 0;
+  if (d.mode == Mode::Framing) d.planned_viewpoint = job.goal;
   d.since_plan = 0;
   d.needs_plan = false;
-  if (!path.found()) {
+  if (settings_.synchronous) {
+    ++plan_stats_.requested;
+    ++plan_stats_.adopted;
+    adopt(d, run_plan(job, w, planner_));
+    return;
+  }
+  d.pending_ticket = job.ticket;
+  submit_plan(w, std::move(job));
+}
+
+void Director::adopt(Drone& d, PlanOutcome o) {
+  d.out.planning_ms += o.planning_ms;
+  d.out.plan_status = o.path.status;
+  if (o.fallback) d.skip_check_until = settings_.fallback_grace;  // time to fly out of the regions
+  if (!o.path.found()) {
     // Keep flying the previous curve (or holding) and say so; a slave's framing that cannot
     // be reached is left out of the next assignments for a while.
-    if (d.assigned_viewpoint && d.out.framing >= 0) d.excluded_framings[d.out.framing] = settings_.exclusion_time;
+    if (o.framing >= 0) d.excluded_framings[o.framing] = settings_.exclusion_time;
     return;
   }
-  dedupe(path);
-  d.path = path;
+  d.path = std::move(o.path);
   d.out.replanned = true;
   ++d.out.replans;
-  if (path.points.size() < 2) {
+  if (!o.curve) {
     d.curve.reset();
     d.follower.reset();
-    d.hold = path.points.empty() ? start : path.points.back();
+    d.hold = d.path.points.empty() ? o.start : d.path.points.back();
     return;
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  trajectory::SmoothSettings ss;
-  ss.limits = d.spec.limits;
-  // The curve starts at rest (ss.start_velocity stays 0): starting it with the drone's
-  // velocity kept turns smooth but raised the framing error and cut clearances in every
-  // sample scenario (docs/trajectory.md); the follower's initial speed keeps the speed.
-  const auto smoothed = trajectory::smooth(path.points, portals_of(w.map, path), ss);
-  d.out.smoothing_ms += ms_since(t1);
-  d.out.smooth_status = smoothed.status;
-  d.curve = std::make_shared<const trajectory::PiecewiseQuintic>(smoothed.curve);
+  d.out.smoothing_ms += o.smoothing_ms;
+  d.out.smooth_status = o.smooth_status;
+  d.curve = std::move(o.curve);
+  start_follower(d);
+}
+
+void Director::start_follower(Drone& d) {
   trajectory::FollowSettings fs;
   fs.max_speed = d.spec.limits.max_speed;
   fs.max_acceleration = d.spec.limits.max_acceleration;

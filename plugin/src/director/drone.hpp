@@ -69,7 +69,10 @@ struct DroneOutput {
   Vec3 viewpoint = Vec3::Zero();  // where the request wants the drone (end of the path)
   double progress = 0;            // fraction of the path's arc length done
   double orientation_residual = 0;  // mean screen error of the framed targets, normalised units
-  double planning_ms = 0, smoothing_ms = 0;  // spent this step
+  // Planning and smoothing time of the plan taken up this step (synchronous: spent in this
+  // step; asynchronous: spent on a worker, reported when the drone takes the plan up).
+  double planning_ms = 0, smoothing_ms = 0;
+  bool plan_pending = false;  // a plan runs on a worker; the drone flies its current curve or holds
   int framing = -1;                    // slaves: library framing assigned by the coordinator
   int hard_conflicts = 0, soft_conflicts = 0;  // of the assignment, involving this drone
 };
@@ -90,6 +93,7 @@ struct Drone {
   double since_plan = 1e9;  // seconds since the last plan
   double skip_check_until = 0;  // seconds after a plan during which its validity is not re-checked
   bool needs_plan = false;
+  uint64_t pending_ticket = 0;  // the asynchronous plan this drone waits for (0: none)
   DroneOutput out;
   std::shared_ptr<const control::TrackingController> controller;
   Vec3 hold = Vec3::Zero();  // idle: where it hovers

@@ -15,7 +15,8 @@ namespace dronecine::plan {
 enum class PathKind : int { Framing = 0, Sketch = 1 };
 
 struct Session {
-  std::unique_ptr<roadmap::Roadmap> map;
+  // Shared: asynchronous plans keep the roadmap they started on alive when it is replaced.
+  std::shared_ptr<const roadmap::Roadmap> map;
   roadmap::Tags tags;
   Planner planner;
   roadmap::CacheOutcome cache_outcome = roadmap::CacheOutcome::NotUsed;

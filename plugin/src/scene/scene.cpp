@@ -8,10 +8,11 @@
 
 namespace dronecine::scene {
 
-Scene::Scene(TriangleMesh mesh, const SceneSettings& settings) : mesh_(std::move(mesh)) {
+Scene::Scene(TriangleMesh mesh, const SceneSettings& settings)
+    : mesh_(std::make_shared<const TriangleMesh>(std::move(mesh))) {
   if (!(std::isfinite(settings.bounds_margin) && settings.bounds_margin >= 0))
     fail(Status::InvalidArgument, "bounds_margin must be >= 0, got ", settings.bounds_margin);
-  bounds_ = mesh_.bounds();
+  bounds_ = mesh_->bounds();
   bounds_.min.x() -= settings.bounds_margin;
   bounds_.min.y() -= settings.bounds_margin;
   bounds_.max.x() += settings.bounds_margin;
@@ -30,12 +31,12 @@ Scene::Scene(TriangleMesh mesh, const SceneSettings& settings) : mesh_(std::move
     fail(Status::BadScene, "the scene is flat in x or y (bounds ", bounds_.min.transpose(), " .. ",
          bounds_.max.transpose(), "); give bounds_margin > 0");
   common::Fnv1a h;
-  h.add(mesh_.hash());
+  h.add(mesh_->hash());
   h.add_span(bounds_.min.data(), 3);
   h.add_span(bounds_.max.data(), 3);
   hash_ = h.value();
-  rays_ = std::make_unique<RayScene>(mesh_);
-  collision_ = std::make_unique<CollisionScene>(mesh_);
+  rays_ = std::make_shared<const RayScene>(*mesh_);
+  collision_ = std::make_shared<const CollisionScene>(*mesh_);
 }
 
 std::optional<Hit> Scene::raycast(const Vec3& o, const Vec3& d_in, double max_t, bool with_obstacles) const {

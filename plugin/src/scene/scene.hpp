@@ -31,8 +31,13 @@ struct Hit {
 class Scene {
  public:
   Scene(TriangleMesh mesh, const SceneSettings& settings);
+  // A copy shares the static parts (mesh, Embree and FCL BVHs: immutable after construction,
+  // and both libraries allow concurrent queries) and copies the obstacles: the snapshot an
+  // asynchronous plan reads while the engine thread moves the originals.
+  Scene(const Scene&) = default;
+  Scene& operator=(const Scene&) = delete;
 
-  const TriangleMesh& mesh() const { return mesh_; }
+  const TriangleMesh& mesh() const { return *mesh_; }
   const geometry::Aabb& bounds() const { return bounds_; }  // flight volume
   double floor_z() const { return bounds_.min.z(); }
   double ceiling_z() const { return bounds_.max.z(); }
@@ -57,11 +62,11 @@ class Scene {
   double free_volume_estimate(int samples = 4096) const;
 
  private:
-  TriangleMesh mesh_;
+  std::shared_ptr<const TriangleMesh> mesh_;
   geometry::Aabb bounds_;
   uint64_t hash_ = 0;
-  std::unique_ptr<RayScene> rays_;
-  std::unique_ptr<CollisionScene> collision_;
+  std::shared_ptr<const RayScene> rays_;
+  std::shared_ptr<const CollisionScene> collision_;
   ObstacleSet obstacles_;
 };
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "common/error.hpp"
 
@@ -269,7 +270,15 @@ Ipopt::IpoptApplication* ipopt_app() {
   return Ipopt::GetRawPtr(app);
 }
 
+// MUMPS, Ipopt's linear solver in Debian's build, keeps Fortran module state and is not
+// thread-safe: the director's planning workers and other contexts' threads take turns.
+std::mutex& mumps_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 SolveOutcome solve_ipopt(const Problem& p, const SmoothSettings& s) {
+  const std::lock_guard<std::mutex> lock(mumps_mutex());
   Ipopt::SmartPtr<PortalNlp> nlp = new PortalNlp(p);
   SolveOutcome out{p.z0, SmoothStatus::SolverFailed, "", 0};
   Ipopt::IpoptApplication* app = ipopt_app();

@@ -1,0 +1,188 @@
+// run_plan: the director's planning steps for one job (paper 6.1-6.3): a framing path on the
+// roadmap (with a fallback without the regions the drone starts in), or a sketch path with its
+// lead-in, then duplicates dropped and the C4 smoothing.
+#include "director/plan_job.hpp"
+
+#include <chrono>
+
+namespace dronecine::director {
+
+namespace {
+
+// Consecutive key points closer than this are one point: the smoother needs distinct keys,
+// and 1 mm is far below the roadmap's resolution.
+constexpr double kDuplicateDistance = 1e-3;
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool have_map(const World& w) { return w.map && w.tags && w.scene; }
+plan::PlanInputs inputs(const World& w) { return plan::PlanInputs{*w.map, *w.tags, *w.scene}; }
+
+// Portal disks of the path's interior points (endpoints are pinned: radius 0).
+std::vector<trajectory::Portal> portals_of(const roadmap::Roadmap* map, const plan::Path& path) {
+  std::vector<trajectory::Portal> out(path.points.size());
+  for (size_t i = 0; i < path.points.size(); ++i) {
+    out[i].centre = path.points[i];
+    const int32_t node = path.nodes.size() == path.points.size() ? path.nodes[i] : -1;
+    if (map && node >= 0 && i > 0 && i + 1 < path.points.size()) {
+      const auto& p = map->portals()[node];
+      out[i] = {p.centre, p.normal, p.radius};
+    }
+  }
+  return out;
+}
+
+void dedupe(plan::Path& path) {
+  plan::Path out = path;
+  out.points.clear();
+  out.nodes.clear();
+  for (size_t i = 0; i < path.points.size(); ++i) {
+    if (!out.points.empty() && (path.points[i] - out.points.back()).norm() < kDuplicateDistance) continue;
+    out.points.push_back(path.points[i]);
+    out.nodes.push_back(i < path.nodes.size() ? path.nodes[i] : -1);
+  }
+  path = std::move(out);
+}
+
+plan::Path straight_line(const World& w, const Vec3& a, const Vec3& b, double radius) {
+  plan::Path p;
+  const bool free = !w.scene || plan::segment_free(*w.scene, a, b, radius);
+  p.status = free ? plan::PlanStatus::Exact : plan::PlanStatus::NoPath;
+  if (free) {
+    p.points = {a, b};
+    p.nodes = {plan::kStartNode, plan::kGoalNode};
+    p.length = (b - a).norm();
+  }
+  return p;
+}
+
+plan::FramingRequest framing_request(const PlanJob& job) {
+  plan::FramingRequest req;
+  req.start = job.start;
+  req.goal = job.goal;
+  req.target_count = job.target_count;
+  req.target_a = job.target_a;
+  req.target_yaw = job.target_yaw;
+  req.target_b = job.target_count == 2 ? job.target_b : job.target_a;
+  req.safety_distance = job.safety_distance;
+  req.occlusion_weight = job.occlusion_weight;
+  req.motion = job.motion;
+  return req;
+}
+
+// Puts the tags' regions back when the fallback plan is done, also when it throws.
+class RegionsRestorer {
+ public:
+  explicit RegionsRestorer(const World& w) : w_(w), saved_(w.tags->regions()) {}
+  ~RegionsRestorer() {
+    w_.tags->set_regions(std::move(saved_));
+    w_.tags->update(*w_.map, w_.scene->obstacles());
+  }
+  const std::vector<roadmap::ConvexRegion>& saved() const { return saved_; }
+
+ private:
+  const World& w_;
+  std::vector<roadmap::ConvexRegion> saved_;
+};
+
+// A drone that starts inside a region (the master's frustum, another drone's box), or whose
+// goal touches one, still has to move: plan again without exactly those regions.
+plan::Path plan_outside_own_regions(const PlanJob& job, const World& w, plan::Planner& planner,
+                                    const plan::FramingRequest& req) {
+  const RegionsRestorer restore(w);
+  const auto inside = [](const roadmap::ConvexRegion& r, const Vec3& p, double margin) {
+    for (const auto& pl : r.planes)
+      if (pl.normal.dot(p) > pl.offset + margin) return false;
+    return true;
+  };
+  const double margin = 2 * job.radius + job.fallback_region_margin;
+  std::vector<roadmap::ConvexRegion> kept;
+  for (const auto& r : restore.saved())
+    if (!inside(r, job.start, margin) && !inside(r, job.goal, margin)) kept.push_back(r);
+  w.tags->set_regions(std::move(kept));
+  w.tags->update(*w.map, w.scene->obstacles());
+  return planner.plan_framing(inputs(w), req);
+}
+
+plan::Path framing_path(const PlanJob& job, const World& w, plan::Planner& planner, bool& fallback) {
+  if (!have_map(w)) return straight_line(w, job.start, job.goal, job.radius);
+  const plan::FramingRequest req = framing_request(job);
+  plan::Path path = planner.plan_framing(inputs(w), req);
+  const bool failed = path.status == plan::PlanStatus::NoPath || path.status == plan::PlanStatus::InvalidStart ||
+                      path.status == plan::PlanStatus::InvalidGoal;
+  if (!failed || w.tags->regions().empty()) return path;
+  fallback = true;
+  return plan_outside_own_regions(job, w, planner, req);
+}
+
+// The sketch path with a lead-in from where the drone is to where it starts (paper fig. 5).
+plan::Path with_lead_in(const PlanJob& job, const World& w, plan::Planner& planner, plan::Path sk) {
+  plan::FramingRequest lead;
+  lead.start = job.start;
+  lead.goal = sk.points.front();
+  lead.metric = plan::Metric::Euclidean;
+  lead.target_count = 1;
+  lead.target_a = lead.target_b = sk.points.front();
+  lead.occlusion_weight = 0;
+  lead.motion = job.motion;
+  plan::Path in_path = (job.start - sk.points.front()).norm() < job.lead_in_min_distance
+                           ? plan::Path{}
+                           : planner.plan_framing(inputs(w), lead);
+  if (!in_path.found()) {
+    // No lead-in needed or none found: fly straight to the sketch's first point.
+    sk.points.insert(sk.points.begin(), job.start);
+    sk.nodes.insert(sk.nodes.begin(), plan::kStartNode);
+    return sk;
+  }
+  in_path.points.insert(in_path.points.end(), sk.points.begin() + 1, sk.points.end());
+  in_path.nodes.insert(in_path.nodes.end(), sk.nodes.begin() + 1, sk.nodes.end());
+  in_path.status = sk.status;
+  return in_path;
+}
+
+plan::Path sketch_path(const PlanJob& job, const World& w, plan::Planner& planner) {
+  if (!have_map(w)) {
+    plan::Path path;
+    path.status = plan::PlanStatus::Exact;
+    path.points = job.sketch;
+    path.points.insert(path.points.begin(), job.start);
+    path.nodes.assign(path.points.size(), -1);
+    return path;
+  }
+  plan::SketchRequest req;
+  req.motion = job.motion;
+  plan::Path sk = planner.plan_sketch(inputs(w), job.sketch, req);
+  if (!sk.found()) return sk;
+  return with_lead_in(job, w, planner, std::move(sk));
+}
+
+}  // namespace
+
+PlanOutcome run_plan(const PlanJob& job, const World& w, plan::Planner& planner) {
+  PlanOutcome o;
+  o.drone = job.drone;
+  o.ticket = job.ticket;
+  o.start = job.start;
+  o.framing = job.framing;
+  const auto t0 = std::chrono::steady_clock::now();
+  o.path = job.mode == Mode::Framing ? framing_path(job, w, planner, o.fallback) : sketch_path(job, w, planner);
+  o.planning_ms = ms_since(t0);
+  if (!o.path.found()) return o;
+  dedupe(o.path);
+  if (o.path.points.size() < 2) return o;
+  const auto t1 = std::chrono::steady_clock::now();
+  trajectory::SmoothSettings ss;
+  ss.limits = job.limits;
+  // The curve starts at rest (ss.start_velocity stays 0): starting it with the drone's
+  // velocity kept turns smooth but raised the framing error and cut clearances in every
+  // sample scenario (docs/trajectory.md); the follower's initial speed keeps the speed.
+  const auto smoothed = trajectory::smooth(o.path.points, portals_of(w.map, o.path), ss);
+  o.smoothing_ms = ms_since(t1);
+  o.smooth_status = smoothed.status;
+  o.curve = std::make_shared<const trajectory::PiecewiseQuintic>(smoothed.curve);
+  return o;
+}
+
+}  // namespace dronecine::director
