@@ -22,6 +22,7 @@
 #include "dronecine_hw/emulator_tracker.hpp"
 #include "dronecine_hw/flight_sequencer.hpp"
 #include "fly_director.hpp"
+#include "planning.hpp"
 #include "run_loop.hpp"
 #include "scenario.hpp"
 
@@ -35,6 +36,7 @@ struct FlyOptions {
   bool emulate = false, first_order = false;
   int count = 0;
   double duration = 5.0, rate = 50.0;
+  PlanningOption planning;
 };
 
 // Everything a flight holds; emulators exist only with --emulate.
@@ -231,6 +233,7 @@ int fly(const FlyOptions& o) {
     throw HostError("--duration must be > 0 and --rate in [20, 500] Hz (AT commands every 30 ms or less)");
   const Scenario sc = load_scenario(o.scenario);
   Context ctx;
+  apply_planning(ctx, o.planning);
   ScenarioRun run(ctx, sc, false, /*simulate=*/false);
   hw::SafetyConfig fence = fence_from_scene(ctx);
   std::filesystem::create_directories(o.out);
@@ -288,6 +291,8 @@ const Register reg{{"fly", "Fly real AR.Drone 2.0s (or loopback emulators) throu
                       app.add_option("--replay-offset", o->replay_offset, "X,Y,Z added to replayed positions (m)");
                       app.add_option("--duration", o->duration, "seconds in the Flying phase");
                       app.add_option("--rate", o->rate, "control loop rate (Hz)");
+                      // Real drones fly in real time: a plan must not hold up the AT-command loop.
+                      add_planning_options(app, o->planning, "async");
                       app.add_option("-o,--output", o->out, "output folder (telemetry.csv, fly_report.json)");
                       return [o] { return fly(*o); };
                     }}};

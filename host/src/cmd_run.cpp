@@ -9,6 +9,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "planning.hpp"
 #include "roadmap_host.hpp"
 #include "run_loop.hpp"
 #include "svg.hpp"
@@ -161,11 +162,12 @@ nlohmann::json take_shots(const Context& ctx, ScenarioRun& run, const ShotReques
   return files;
 }
 
-int run(const std::string& scenario_path, const std::string& out_dir, bool quiet) {
+int run(const std::string& scenario_path, const std::string& out_dir, bool quiet, const PlanningOption& planning) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scenario sc = load_scenario(scenario_path);
   fs::create_directories(out_dir);
   Context ctx;
+  apply_planning(ctx, planning);
   ScenarioRun run(ctx, sc, quiet);
   const int w = sc.doc.value("shot_width", 640), h = sc.doc.value("shot_height", 360);
   std::printf("dronecine %s: scenario '%s'\n", dc_version_string(), sc.doc.value("name", scenario_path).c_str());
@@ -261,7 +263,9 @@ const Register reg{{"run", "Run a scenario through the director and the simulato
                       app.add_option("scenario", *path, "scenario JSON file")->required();
                       app.add_option("-o,--output", *out, "output folder");
                       app.add_flag("--quiet", *quiet, "no progress output");
-                      return [path, out, quiet] { return run(*path, *out, *quiet); };
+                      auto planning = std::make_shared<PlanningOption>();
+                      add_planning_options(app, *planning, "sync");
+                      return [path, out, quiet, planning] { return run(*path, *out, *quiet, *planning); };
                     }}};
 
 }  // namespace

@@ -21,6 +21,11 @@ Context::Context() {
     throw HostError("libdronecine ABI " + std::to_string(dc_abi_version()) + " does not match the host's " +
                     std::to_string(DC_ABI_VERSION));
   if (dc_context_create(&ctx_) != DC_OK) throw HostError("dc_context_create failed");
+  // The host's runs are replayable unless a subcommand asks otherwise (--planning async):
+  // the library's default, planning on worker threads, depends on the machine's timing.
+  dc_director_settings s = dc_default_director_settings();
+  s.synchronous = 1;
+  check(dc_director_set_settings(ctx_, &s), "dc_director_set_settings");
 }
 
 dc_vec3 parse_vec3(const std::string& text, const std::string& option) {

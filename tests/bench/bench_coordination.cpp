@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "coordinate/coordinator.hpp"
@@ -432,12 +433,19 @@ double percentile(std::vector<double> v, double q) {
 // 4 drones: the master frames the two actors (the scenario's two-shot), 3 slaves get
 // framings from the library. range(0) = 0: the actors stand still; 1: they walk side by
 // side along x at 0.6 m/s (2 cm per 30 Hz frame), turning back every 1.5 m.
+// range(1) = 0: synchronous planning (plans and smoothing inside the step); 1: planning on a
+// worker thread, and the loop paced at 30 Hz of wall time as an engine's frames are, so plans
+// land while the engine thread waits for its next frame (and compete with it for the cores).
 void BM_DirectorStep(benchmark::State& st) {
   const bool walking = st.range(0) != 0;
+  const bool async = st.range(1) != 0;
   const Studio& w = studio();
   roadmap::Tags tags(w.map);
   const director::World world{w.scene.get(), &w.map, &tags};
   director::Director dir;
+  director::DirectorSettings ds;
+  ds.synchronous = !async;
+  dir.set_settings(ds);
   dir.set_framing_library(w.library);
   const auto t = actors();
   const director::Id a = dir.add_target({t[0].position, t[0].yaw, Vec3::Zero()});
@@ -484,7 +492,14 @@ void BM_DirectorStep(benchmark::State& st) {
   };
   const double dt = 1.0 / 30;
   double warm_plan_ms = 0;
+  auto next_frame = std::chrono::steady_clock::now();
+  const auto pace = [&] {
+    if (!async) return;
+    next_frame += std::chrono::microseconds(static_cast<int64_t>(dt * 1e6));
+    std::this_thread::sleep_until(next_frame);
+  };
   for (int k = 0; k < 8 * 30; ++k) {  // 8 s: the slaves reach their framings
+    pace();
     dir.step(world, dt, tracked);
     dir.for_each_drone([&](director::Id, const director::Drone& d) { warm_plan_ms += d.out.planning_ms + d.out.smoothing_ms; });
     track();
@@ -502,6 +517,9 @@ void BM_DirectorStep(benchmark::State& st) {
       dir.set_target(a, {p[0].position, 0.0, Vec3(dir_x * speed, 0, 0)});
       dir.set_target(b, {p[1].position, 0.0, Vec3(dir_x * speed, 0, 0)});
     }
+    st.PauseTiming();
+    pace();
+    st.ResumeTiming();
     const auto t0 = std::chrono::steady_clock::now();
     dir.step(world, dt, tracked);
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -516,6 +534,7 @@ void BM_DirectorStep(benchmark::State& st) {
   const double frames = static_cast<double>(frame_ms.size());
   st.counters["frame_p50_ms"] = percentile(frame_ms, 0.5);
   st.counters["frame_p90_ms"] = percentile(frame_ms, 0.9);
+  st.counters["frame_p99_ms"] = percentile(frame_ms, 0.99);
   st.counters["frame_max_ms"] = percentile(frame_ms, 1.0);
   st.counters["coord_p50_ms"] = percentile(coord_ms, 0.5);
   st.counters["replans_per_s"] = frames > 0 ? replans / (frames * dt) : 0;
@@ -528,7 +547,9 @@ void BM_DirectorStep(benchmark::State& st) {
   });
   st.counters["slaves_framing"] = framing_slaves;
   st.counters["warmup_plan_ms"] = warm_plan_ms;
-  st.SetLabel(walking ? "actors walking 0.6 m/s" : "actors standing");
+  st.counters["plans_superseded"] = static_cast<double>(dir.planning_stats().superseded);
+  st.SetLabel(std::string(walking ? "actors walking 0.6 m/s" : "actors standing") +
+              (async ? ", async planning at 30 Hz" : ", synchronous planning"));
 }
 
 }  // namespace
@@ -542,5 +563,7 @@ BENCHMARK(BM_RepairMovedFrame)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMovedSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMasterViewFrame)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMasterViewSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DirectorStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DirectorStep)->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond);
+// 20 s of 30 Hz frames each: enough frames for a p99 (6 above it) in a short run.
+BENCHMARK(BM_DirectorStep)->Args({0, 1})->Args({1, 1})->Iterations(600)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

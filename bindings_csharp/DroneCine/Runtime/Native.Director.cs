@@ -115,6 +115,7 @@ namespace DroneCine
         public int FramedCount;           // targets framed now (0: none)
         public TargetId Framed0, Framed1;
         public Vec2 FramedScreen0, FramedScreen1;
+        public int PlanPending;           // 1 while a plan runs on a worker (the drone keeps its curve or holds)
     }
 
     /// <summary>dc_framing_info: one framing of the loaded library.</summary>

@@ -11,6 +11,8 @@
  * - Ids are small values with a generation: a stale id is an error, never another object.
  *   An all-zero id is "none".
  * - Threading: one context is used by one thread at a time; different contexts are independent.
+ *   Each context plans on its own worker threads (dc_director_settings); callbacks and
+ *   results only ever reach the caller on its own thread, inside the calls it makes.
  * - Memory: whatever the library hands out (pointers to arrays, strings) stays owned by the
  *   library and is valid until the next mutating call on the same context, unless a
  *   declaration says otherwise. Callers never free it.
@@ -836,8 +838,55 @@ typedef struct dc_tracked_drone {
   double gimbal_tilt; /* rad, as measured */
 } dc_tracked_drone;
 
+/* How the director plans. Asynchronous (the default): requests and replans are planned
+ * and smoothed on the library's worker threads, dc_step never waits for them, and a drone
+ * takes up its new curve in the first dc_step after it is ready (dc_drone_output.plan_pending
+ * says which drones wait). Synchronous: dc_step plans inline, so the same inputs give the
+ * same trajectories on every machine (tests, deterministic replay). The numbers are the
+ * director's tuning, each with its unit and why it was chosen in docs/director.md. */
+typedef struct dc_director_settings {
+  int32_t size;                   /* sizeof(dc_director_settings) */
+  int32_t synchronous;            /* 1: plan inside dc_step; default 0 */
+  int32_t planner_threads;        /* worker threads, 1..16; default 1 */
+  double replan_distance;         /* m: the framing goal moved this far, plan again; default 0.75 */
+  double min_replan_interval;     /* s between replans of one drone; default 0.5 */
+  double framing_speed_fraction;  /* (0,1] of max_speed cruised in framing mode; default 0.6 */
+  double end_capture;             /* m from the path's end: track the live viewpoint; default 0.3 */
+  double exclusion_time;          /* s a slave framing whose plan failed is not assigned; default 3 */
+  double drone_clearance;         /* m between drones beyond their radii; default 0.5 */
+  double fallback_grace;          /* s a fallback path is not re-checked; default 2 */
+  double coordination_tolerance;  /* m and rad of change before coordinating again; default 0.1 */
+  double fallback_region_margin;  /* m beyond two radii: regions a fallback plan drops; default 0.5 */
+  double lead_in_min_distance;    /* m: a sketch starting nearer needs no lead-in; default 0.05 */
+  double max_screen_x;            /* |x| limit of slaves' two-target framings; default 0.9 */
+  double single_target_screen_y;  /* screen y of slaves' one-target framings; default 0.15 */
+  double standby_screen_x;        /* +-x of the targets for a slave standing by; default 0.3 */
+  double frustum_far_clip;        /* m: reach of the master's shot as a region; default 40 */
+} dc_director_settings;
+
+DC_API dc_director_settings dc_default_director_settings(void);
+/* Validates and applies. Changing planner_threads or going synchronous waits for plans
+ * already running on the workers (not for queued ones) and asks them again. */
+DC_API dc_status dc_director_set_settings(dc_context* ctx, const dc_director_settings* settings);
+DC_API dc_status dc_director_get_settings(dc_context* ctx, dc_director_settings* out);
+
+typedef struct dc_planning_stats {
+  int32_t size;        /* sizeof(dc_planning_stats), set by the caller */
+  int32_t pending;     /* drones waiting for a plan after the last dc_step */
+  int64_t requested;   /* plans asked for since the context was created */
+  int64_t adopted;     /* plans a drone took up (found or not) */
+  int64_t superseded;  /* dropped for a newer request of the same drone */
+  int64_t discarded;   /* dropped because the drone was removed or told to hold meanwhile */
+} dc_planning_stats;
+
+/* requested = adopted + superseded + discarded + plans still running or queued. */
+DC_API dc_status dc_director_get_planning_stats(dc_context* ctx, dc_planning_stats* out);
+
 /* Advances the director by dt seconds (0 < dt <= 1) with the tracked drones (drones not
- * listed keep their last state). Replans when a path would collide or the targets moved. */
+ * listed keep their last state). Replans when a path would collide or the targets moved.
+ * Never waits for planning unless dc_director_settings.synchronous is set. An asynchronous
+ * plan that failed with an error is reported by the dc_step that receives it: that step's
+ * outputs are complete and its status and dc_last_error name the plan's error. */
 DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tracked, int32_t count);
 
 typedef struct dc_drone_output {
@@ -864,6 +913,8 @@ typedef struct dc_drone_output {
   int32_t framed_count;    /* targets the camera frames now (0: none) */
   dc_target_id framed[2];  /* ... which ones */
   dc_vec2 framed_screen[2];/* ... and where on screen they are wanted */
+  int32_t plan_pending;    /* 1 while a plan for this drone runs on a worker: meanwhile it keeps
+                            * flying its current curve, or holds station if it has none */
 } dc_drone_output;
 
 /* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,

@@ -43,6 +43,7 @@ director::World world_of(dc_context* ctx) {
   // A roadmap built for another scene is never used for planning.
   if (ctx->scene && ctx->roadmap.map && ctx->roadmap.map->scene_hash() == ctx->scene->content_hash()) {
     w.map = ctx->roadmap.map.get();
+    w.map_owner = ctx->roadmap.map;
     w.tags = &ctx->roadmap.tags;
   }
   return w;
@@ -73,6 +74,7 @@ void fill_outputs(dc_context* ctx) {
     o.framing = out.framing;
     o.hard_conflicts = out.hard_conflicts;
     o.soft_conflicts = out.soft_conflicts;
+    o.plan_pending = out.plan_pending ? 1 : 0;
     if (d.frames_targets && (d.mode == director::Mode::Framing || d.mode == director::Mode::Sketch)) {
       o.framed_count = d.view.target_count;
       for (int i = 0; i < d.view.target_count; ++i) {
@@ -218,6 +220,7 @@ DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tra
     }
     ctx->director.step(world_of(ctx), dt, states);
     fill_outputs(ctx);
+    if (auto e = ctx->director.take_plan_error()) throw *e;
   });
 }
 

@@ -1,0 +1,20 @@
+#pragma once
+// How a host subcommand lets the director plan: synchronous (inside dc_step, the same run on
+// every machine) or on the library's worker threads (dc_step never waits, as in an engine).
+#include <string>
+
+#include "command.hpp"
+
+namespace host {
+
+struct PlanningOption {
+  std::string mode;  // "sync" or "async"
+  int threads = 1;   // worker threads in async mode
+};
+
+// --planning sync|async and --planner-threads N, with the subcommand's default mode.
+void add_planning_options(CLI::App& app, PlanningOption& o, const std::string& default_mode);
+// Applies o to the context's director; a HostError names a bad value.
+void apply_planning(const Context& ctx, const PlanningOption& o);
+
+}  // namespace host

@@ -1,0 +1,432 @@
+// dc_step with planning on worker threads, used as an engine would (only dronecine.h): the
+// step that asks for a plan never carries it out, the drone holds or keeps its curve until
+// the plan lands, a newer request supersedes an older one, nothing is lost, and destroying
+// the context or removing a drone while its plan runs is safe. The synchronous setting plans
+// inside dc_step and gives the same trajectory every time.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dronecine/dronecine.h"
+
+namespace {
+
+constexpr double kDt = 1.0 / 30;
+
+struct Ctx {
+  dc_context* c = nullptr;
+  Ctx() { dc_context_create(&c); }
+  ~Ctx() { dc_context_destroy(c); }
+};
+
+// The studio with its roadmap, built once into a cache every test context loads.
+void load_studio(dc_context* c, bool roadmap = true) {
+  auto s = dc_default_scene_settings();
+  s.has_floor = 1;
+  s.floor_z = 0;
+  ASSERT_EQ(dc_scene_load_file(c, DC_SAMPLES_DIR "/scenes/studio.obj", &s), DC_OK) << dc_last_error(c);
+  if (!roadmap) return;
+  static const std::string cache =
+      (std::filesystem::temp_directory_path() / "dronecine_director_async_test.dcrm").string();
+  auto r = dc_default_roadmap_settings();
+  ASSERT_EQ(dc_roadmap_build(c, &r, cache.c_str(), nullptr, nullptr), DC_OK) << dc_last_error(c);
+}
+
+void set_synchronous(dc_context* c, bool sync, int threads = 1) {
+  auto s = dc_default_director_settings();
+  s.synchronous = sync ? 1 : 0;
+  s.planner_threads = threads;
+  ASSERT_EQ(dc_director_set_settings(c, &s), DC_OK) << dc_last_error(c);
+}
+
+dc_drone_state at(double x, double y, double z) {
+  dc_drone_state s{};
+  s.position = {x, y, z};
+  return s;
+}
+
+double dist(const dc_vec3& a, const dc_vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
+
+struct Scene1 {
+  dc_drone_id drone{};
+  dc_target_id a{}, b{};
+  std::vector<dc_tracked_drone> tracked;
+};
+
+// One drone and two actors of the studio (the C# smoke test's layout).
+Scene1 two_shot(dc_context* c, dc_vec3 start = {7, 1.2, 1.4}) {
+  Scene1 s;
+  const auto ds = dc_default_drone_settings();
+  const auto st = at(start.x, start.y, start.z);
+  EXPECT_EQ(dc_drone_add(c, &ds, &st, &s.drone), DC_OK) << dc_last_error(c);
+  EXPECT_EQ(dc_target_add(c, {6, 7, 1.6}, 0, &s.a), DC_OK);
+  EXPECT_EQ(dc_target_add(c, {8, 7, 1.6}, 0, &s.b), DC_OK);
+  s.tracked.push_back({s.drone, st, 0});
+  return s;
+}
+
+dc_view_request view_of(dc_target_id a, dc_target_id b, double theta = 0.5) {
+  auto v = dc_default_view_request();
+  v.targets[0] = a;
+  v.targets[1] = b;
+  v.theta = theta;
+  return v;
+}
+
+const dc_drone_output& output_of(dc_context* c, dc_drone_id id) {
+  const dc_drone_output* out = nullptr;
+  int32_t n = 0;
+  EXPECT_EQ(dc_step_results(c, &out, &n), DC_OK);
+  for (int32_t i = 0; i < n; ++i)
+    if (out[i].id.index == id.index && out[i].id.generation == id.generation) return out[i];
+  ADD_FAILURE() << "no output for drone " << id.index;
+  static dc_drone_output none{};
+  return none;
+}
+
+// A kinematic stand-in for the drone: moves to the output's goal (perfect tracking).
+void fly(dc_context* c, std::vector<dc_tracked_drone>& tracked) {
+  for (auto& t : tracked) {
+    const auto& o = output_of(c, t.id);
+    t.state.velocity = {(o.goal.x - t.state.position.x) / kDt, (o.goal.y - t.state.position.y) / kDt,
+                        (o.goal.z - t.state.position.z) / kDt};
+    t.state.position = o.goal;
+    t.state.yaw = o.goal_yaw;
+    t.gimbal_tilt = o.goal_tilt;
+  }
+}
+
+dc_status step(dc_context* c, std::vector<dc_tracked_drone>& tracked) {
+  return dc_step(c, kDt, tracked.data(), static_cast<int32_t>(tracked.size()));
+}
+
+dc_planning_stats stats(dc_context* c) {
+  dc_planning_stats s{};
+  s.size = sizeof s;
+  EXPECT_EQ(dc_director_get_planning_stats(c, &s), DC_OK) << dc_last_error(c);
+  return s;
+}
+
+// Steps (flying the drones) until no plan is pending and every plan asked for is accounted
+// for, or 20 s of wall time: a plan on the studio takes milliseconds.
+int settle(dc_context* c, std::vector<dc_tracked_drone>& tracked) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  for (int steps = 0;; ++steps) {
+    const auto s = stats(c);
+    if (s.pending == 0 && s.requested == s.adopted + s.superseded + s.discarded) return steps;
+    if (std::chrono::steady_clock::now() > deadline) {
+      ADD_FAILURE() << "plans never settled: " << s.requested << " requested, " << s.adopted << " adopted, "
+                    << s.superseded << " superseded, " << s.discarded << " discarded, " << s.pending << " pending";
+      return steps;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    EXPECT_EQ(step(c, tracked), DC_OK) << dc_last_error(c);
+    fly(c, tracked);
+  }
+}
+
+}  // namespace
+
+TEST(DirectorAsync, SettingsRoundTripAndBadValuesAreRefusedByName) {
+  Ctx ctx;
+  auto s = dc_default_director_settings();
+  EXPECT_EQ(s.size, static_cast<int32_t>(sizeof s));
+  EXPECT_EQ(s.synchronous, 0) << "an engine's dc_step never waits by default";
+  EXPECT_EQ(s.planner_threads, 1);
+  EXPECT_DOUBLE_EQ(s.max_screen_x, 0.9);
+  EXPECT_DOUBLE_EQ(s.frustum_far_clip, 40.0);
+  s.replan_distance = 1.25;
+  s.planner_threads = 3;
+  ASSERT_EQ(dc_director_set_settings(ctx.c, &s), DC_OK) << dc_last_error(ctx.c);
+  dc_director_settings back{};
+  back.size = sizeof back;
+  ASSERT_EQ(dc_director_get_settings(ctx.c, &back), DC_OK);
+  EXPECT_DOUBLE_EQ(back.replan_distance, 1.25);
+  EXPECT_EQ(back.planner_threads, 3);
+
+  auto bad = s;
+  bad.planner_threads = 0;
+  EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(dc_last_error(ctx.c)).find("planner_threads"), std::string::npos);
+  bad = s;
+  bad.synchronous = 2;
+  EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(dc_last_error(ctx.c)).find("synchronous"), std::string::npos);
+  bad = s;
+  bad.replan_distance = NAN;
+  EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(dc_last_error(ctx.c)).find("replan_distance"), std::string::npos);
+  bad = s;
+  bad.size = 8;
+  EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_BAD_SETTINGS);
+  dc_last_error(ctx.c);
+  ASSERT_EQ(dc_director_get_settings(ctx.c, &back), DC_OK);
+  EXPECT_EQ(back.planner_threads, 3) << "a refused struct changes nothing";
+  EXPECT_EQ(dc_director_get_planning_stats(ctx.c, nullptr), DC_ERROR_NULL_ARGUMENT);
+}
+
+TEST(DirectorAsync, TheRequestingStepDoesNotPlanAndTheDroneHoldsUntilThePlanLands) {
+  Ctx ctx;
+  load_studio(ctx.c);
+  auto s = two_shot(ctx.c);
+  const auto v = view_of(s.a, s.b);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &v), DC_OK);
+  ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
+  {
+    const auto& o = output_of(ctx.c, s.drone);
+    // Results of a worker are taken up at the start of a step, never inside the one that asked.
+    EXPECT_EQ(o.plan_pending, 1);
+    EXPECT_EQ(o.replanned, 0);
+    EXPECT_EQ(o.planning_ms, 0.0);
+    EXPECT_EQ(o.smoothing_ms, 0.0);
+    EXPECT_LT(dist(o.goal, {7, 1.2, 1.4}), 1e-9) << "it holds where it is";
+  }
+  int waited = 0, replanned_at = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (output_of(ctx.c, s.drone).plan_pending && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
+    const auto& o = output_of(ctx.c, s.drone);
+    ++waited;
+    if (o.plan_pending) {
+      EXPECT_LT(dist(o.goal, {7, 1.2, 1.4}), 1e-9) << "still holding while pending";
+    } else {
+      replanned_at = waited;
+      EXPECT_EQ(o.replanned, 1) << "the plan is taken up in the step it lands";
+      EXPECT_EQ(o.replans, 1);
+      EXPECT_GT(o.planning_ms + o.smoothing_ms, 0.0) << "the worker's time is reported with the plan";
+    }
+    fly(ctx.c, s.tracked);
+  }
+  ASSERT_GT(replanned_at, 0) << "the plan landed";
+  dc_vec3 path_end{};
+  const dc_vec3* pts = nullptr;
+  int32_t n = 0;
+  ASSERT_EQ(dc_drone_get_path(ctx.c, s.drone, &pts, &n), DC_OK);
+  ASSERT_GE(n, 2);
+  path_end = pts[n - 1];
+  EXPECT_LT(dist(path_end, output_of(ctx.c, s.drone).viewpoint), 1.0);
+  for (int k = 0; k < 150; ++k) {
+    ASSERT_EQ(step(ctx.c, s.tracked), DC_OK);
+    fly(ctx.c, s.tracked);
+  }
+  EXPECT_LT(dist(s.tracked[0].state.position, output_of(ctx.c, s.drone).viewpoint), 0.5) << "it flew the plan";
+}
+
+TEST(DirectorAsync, ANewerRequestSupersedesTheOlderPendingOne) {
+  Ctx ctx;
+  load_studio(ctx.c);
+  auto s = two_shot(ctx.c);
+  const auto first = view_of(s.a, s.b, 0.2);
+  const auto second = view_of(s.a, s.b, 0.8);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &first), DC_OK);
+  ASSERT_EQ(step(ctx.c, s.tracked), DC_OK);
+  const dc_vec3 first_view = output_of(ctx.c, s.drone).viewpoint;
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &second), DC_OK);
+  ASSERT_EQ(step(ctx.c, s.tracked), DC_OK);
+  const dc_vec3 second_view = output_of(ctx.c, s.drone).viewpoint;
+  ASSERT_GT(dist(first_view, second_view), 1.0) << "the two requests want different places";
+  settle(ctx.c, s.tracked);
+  const auto st = stats(ctx.c);
+  EXPECT_EQ(st.requested, 2);
+  EXPECT_EQ(st.superseded, 1) << "the first plan, queued or running, is never taken up";
+  EXPECT_EQ(st.adopted, 1);
+  EXPECT_EQ(output_of(ctx.c, s.drone).replans, 1) << "only the second request's plan was flown";
+  const dc_vec3* pts = nullptr;
+  int32_t n = 0;
+  ASSERT_EQ(dc_drone_get_path(ctx.c, s.drone, &pts, &n), DC_OK);
+  ASSERT_GE(n, 2);
+  EXPECT_LT(dist(pts[n - 1], second_view), dist(pts[n - 1], first_view)) << "the path goes to the newer viewpoint";
+}
+
+TEST(DirectorAsync, NoRequestIsLostAcrossDronesAndThreads) {
+  Ctx ctx;
+  load_studio(ctx.c);
+  set_synchronous(ctx.c, false, 2);
+  dc_target_id a{}, b{};
+  ASSERT_EQ(dc_target_add(ctx.c, {6, 7, 1.6}, 0, &a), DC_OK);
+  ASSERT_EQ(dc_target_add(ctx.c, {8, 7, 1.6}, 0, &b), DC_OK);
+  std::vector<dc_tracked_drone> tracked;
+  const dc_vec3 starts[] = {{7, 1.2, 1.4}, {3, 2, 1.5}, {11, 2, 1.5}};
+  for (const auto& p : starts) {
+    dc_drone_id id{};
+    const auto ds = dc_default_drone_settings();
+    const auto st = at(p.x, p.y, p.z);
+    ASSERT_EQ(dc_drone_add(ctx.c, &ds, &st, &id), DC_OK) << dc_last_error(ctx.c);
+    tracked.push_back({id, st, 0});
+  }
+  // Requests every few frames, some while the previous one is still planning.
+  const double thetas[] = {0.2, 0.5, 0.8, 0.35, 0.65};
+  for (int round = 0; round < 5; ++round) {
+    for (size_t i = 0; i < tracked.size(); ++i) {
+      const auto v = view_of(a, b, thetas[(round + i) % 5]);
+      ASSERT_EQ(dc_drone_request_framing(ctx.c, tracked[i].id, &v), DC_OK);
+      ASSERT_EQ(step(ctx.c, tracked), DC_OK) << dc_last_error(ctx.c);
+      fly(ctx.c, tracked);
+    }
+  }
+  settle(ctx.c, tracked);
+  const auto st = stats(ctx.c);
+  EXPECT_GE(st.requested, 15);
+  EXPECT_EQ(st.requested, st.adopted + st.superseded + st.discarded);
+  EXPECT_EQ(st.discarded, 0) << "no drone was removed or held";
+  for (const auto& t : tracked) {
+    const auto& o = output_of(ctx.c, t.id);
+    EXPECT_EQ(o.plan_pending, 0);
+    EXPECT_GE(o.replans, 1) << "the last request of drone " << t.id.index << " was planned";
+  }
+}
+
+TEST(DirectorAsync, RemovingADroneOrHoldingWhileItsPlanRunsIsSafe) {
+  Ctx ctx;
+  load_studio(ctx.c);
+  auto s = two_shot(ctx.c);
+  const auto ds = dc_default_drone_settings();
+  const auto st2 = at(3, 2, 1.5);
+  dc_drone_id held{};
+  ASSERT_EQ(dc_drone_add(ctx.c, &ds, &st2, &held), DC_OK);
+  s.tracked.push_back({held, st2, 0});
+  const auto v = view_of(s.a, s.b);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &v), DC_OK);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, held, &v), DC_OK);
+  ASSERT_EQ(step(ctx.c, s.tracked), DC_OK);
+  ASSERT_EQ(dc_drone_remove(ctx.c, s.drone), DC_OK);
+  ASSERT_EQ(dc_drone_request_hold(ctx.c, held), DC_OK);
+  s.tracked.erase(s.tracked.begin());
+  // A new drone may take the removed one's slot: the late plan must not reach it.
+  dc_drone_id newcomer{};
+  const auto st3 = at(7, 1.2, 1.4);
+  ASSERT_EQ(dc_drone_add(ctx.c, &ds, &st3, &newcomer), DC_OK);
+  s.tracked.push_back({newcomer, st3, 0});
+  settle(ctx.c, s.tracked);
+  const auto st = stats(ctx.c);
+  EXPECT_EQ(st.requested, 2);
+  EXPECT_EQ(st.discarded, 2) << "both plans landed for nobody";
+  const auto& h = output_of(ctx.c, held);
+  EXPECT_EQ(h.mode, DC_MODE_IDLE);
+  EXPECT_EQ(h.replans, 0);
+  EXPECT_LT(dist(h.goal, {3, 2, 1.5}), 1e-9) << "the held drone stays put";
+  dc_vec3 buf[4];
+  int32_t written = -1;
+  ASSERT_EQ(dc_drone_sample_trajectory(ctx.c, held, 4, buf, &written), DC_OK);
+  EXPECT_EQ(written, 0) << "no curve was taken up after the hold";
+  const auto& nc = output_of(ctx.c, newcomer);
+  EXPECT_EQ(nc.mode, DC_MODE_IDLE);
+  EXPECT_EQ(nc.replans, 0);
+}
+
+TEST(DirectorAsync, DestroyingTheContextWhilePlansRunIsSafe) {
+  for (int round = 0; round < 4; ++round) {
+    dc_context* c = nullptr;
+    ASSERT_EQ(dc_context_create(&c), DC_OK);
+    load_studio(c);
+    set_synchronous(c, false, 2);
+    auto s = two_shot(c);
+    const auto v = view_of(s.a, s.b, 0.2 + 0.15 * round);
+    ASSERT_EQ(dc_drone_request_framing(c, s.drone, &v), DC_OK);
+    ASSERT_EQ(step(c, s.tracked), DC_OK);
+    if (round % 2) std::this_thread::sleep_for(std::chrono::milliseconds(round));
+    dc_context_destroy(c);  // joins the workers: plans running finish, queued ones are dropped
+  }
+}
+
+TEST(DirectorAsync, ReplacingTheSceneAndRoadmapWhileAPlanRunsIsSafe) {
+  Ctx ctx;
+  load_studio(ctx.c);
+  auto s = two_shot(ctx.c);
+  const auto v = view_of(s.a, s.b);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &v), DC_OK);
+  ASSERT_EQ(step(ctx.c, s.tracked), DC_OK);
+  // The worker plans on its snapshot: the scene and roadmap it started on stay alive.
+  load_studio(ctx.c);
+  auto desc = dc_default_obstacle_desc();
+  desc.centre = {2, 8, 1.5};
+  desc.radius = 0.4;
+  dc_obstacle_id ob{};
+  ASSERT_EQ(dc_obstacle_add(ctx.c, &desc, &ob), DC_OK) << dc_last_error(ctx.c);
+  const auto again = view_of(s.a, s.b, 0.7);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &again), DC_OK);
+  // The engine thread moves the obstacle every frame while the worker plans around it.
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_EQ(dc_obstacle_move(ctx.c, ob, {2 + 0.05 * k, 8, 1.5}, 0), DC_OK);
+    ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
+    fly(ctx.c, s.tracked);
+  }
+  settle(ctx.c, s.tracked);
+  EXPECT_GE(output_of(ctx.c, s.drone).replans, 1);
+  EXPECT_EQ(output_of(ctx.c, s.drone).plan_pending, 0);
+}
+
+TEST(DirectorAsync, SynchronousPlanningIsInsideTheStepAndRepeatable) {
+  std::vector<dc_vec3> runs[2];
+  for (auto& goals : runs) {
+    Ctx ctx;
+    load_studio(ctx.c);
+    set_synchronous(ctx.c, true);
+    auto s = two_shot(ctx.c);
+    const auto v = view_of(s.a, s.b);
+    ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &v), DC_OK);
+    for (int k = 0; k < 60; ++k) {
+      ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
+      const auto& o = output_of(ctx.c, s.drone);
+      EXPECT_EQ(o.plan_pending, 0);
+      if (k == 0) {
+        EXPECT_EQ(o.replanned, 1) << "planned in the requesting step";
+      }
+      // The actors walk: replans come from inside dc_step too.
+      ASSERT_EQ(dc_target_set(ctx.c, s.a, {6 + 0.05 * k, 7, 1.6}, 0, {1.5, 0, 0}), DC_OK);
+      ASSERT_EQ(dc_target_set(ctx.c, s.b, {8 + 0.05 * k, 7, 1.6}, 0, {1.5, 0, 0}), DC_OK);
+      goals.push_back(o.goal);
+      fly(ctx.c, s.tracked);
+    }
+    EXPECT_GE(output_of(ctx.c, s.drone).replans, 2);
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  for (size_t k = 0; k < runs[0].size(); ++k) {
+    EXPECT_EQ(runs[0][k].x, runs[1][k].x) << "step " << k;
+    EXPECT_EQ(runs[0][k].y, runs[1][k].y) << "step " << k;
+    EXPECT_EQ(runs[0][k].z, runs[1][k].z) << "step " << k;
+  }
+}
+
+TEST(DirectorAsync, TakingUpAReplanKeepsTheGoalContinuous) {
+  Ctx ctx;
+  load_studio(ctx.c);
+  auto s = two_shot(ctx.c);
+  const auto v = view_of(s.a, s.b);
+  ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &v), DC_OK);
+  const auto ds = dc_default_drone_settings();
+  dc_vec3 last_goal = s.tracked[0].state.position, last_vel{0, 0, 0};
+  int takeups_in_flight = 0;
+  double worst_jump = 0, worst_dv = 0;
+  for (int k = 0; k < 300; ++k) {
+    // The actors walk along x and back: the framing goal moves, the director replans.
+    const double x = 1.5 * std::sin(k * kDt * 0.8);
+    ASSERT_EQ(dc_target_set(ctx.c, s.a, {6 + x, 7, 1.6}, 0, {0, 0, 0}), DC_OK);
+    ASSERT_EQ(dc_target_set(ctx.c, s.b, {8 + x, 7, 1.6}, 0, {0, 0, 0}), DC_OK);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
+    const auto& o = output_of(ctx.c, s.drone);
+    const double speed = std::hypot(last_vel.x, last_vel.y, last_vel.z);
+    if (o.replanned && o.replans > 1 && speed > 0.1) {
+      ++takeups_in_flight;
+      worst_jump = std::max(worst_jump, dist(o.goal, last_goal));
+      worst_dv = std::max(worst_dv, dist(o.goal_velocity, last_vel));
+    }
+    last_goal = o.goal;
+    last_vel = o.goal_velocity;
+    fly(ctx.c, s.tracked);
+  }
+  ASSERT_GE(takeups_in_flight, 1) << "the walk made the drone replan in flight";
+  // One frame at full speed: the new curve starts where the drone is, not where it was when
+  // the plan was asked for.
+  EXPECT_LE(worst_jump, ds.max_speed * kDt * 1.5) << "goal jump when a replan is taken up";
+  // The speed change one frame of full acceleration allows, with margin for the turn.
+  EXPECT_LE(worst_dv, 0.5) << "goal velocity jump when a replan is taken up";
+}
