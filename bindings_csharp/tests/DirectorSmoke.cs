@@ -14,6 +14,10 @@ namespace DroneCine.Smoke
         static Context StudioContext()
         {
             var ctx = new Context();
+            // These checks fly fixed step counts: plan inside Step (PlanningSmoke covers workers).
+            var ds = ctx.DirectorSettings;
+            ds.Synchronous = 1;
+            ctx.DirectorSettings = ds;
             var s = SceneSettings.Default();
             s.HasFloor = 1;
             s.FloorZ = 0;
@@ -91,7 +95,9 @@ namespace DroneCine.Smoke
             Size<DroneSettings>(256);
             Size<ViewRequest>(88);
             Size<TrackedDrone>(96);
-            Size<DroneOutput>(256);
+            Size<DroneOutput>(264);
+            Size<DirectorSettings>(128);
+            Size<PlanningStats>(40);
             Size<FramingInfo>(128);
             Size<CoordinationStats>(40);
             Offset<DroneSettings>("Control", 80);
@@ -105,6 +111,9 @@ namespace DroneCine.Smoke
             Offset<FramingInfo>("TargetCount", 68);
             Offset<FramingInfo>("AlphaMin", 80);
             Offset<CoordinationStats>("LastMs", 32);
+            Offset<DroneOutput>("PlanPending", 256);
+            Offset<DirectorSettings>("FrustumFarClip", 120);
+            Offset<PlanningStats>("Requested", 8);
         }
 
         [Smoke] public static void DefaultsComeBackByValue()
