@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -424,6 +425,12 @@ void BM_RepairMasterViewSearch(benchmark::State& st) {
 
 // ---------------------------------------------------------------- (3) Director::step
 
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -507,7 +514,7 @@ void BM_DirectorStep(benchmark::State& st) {
 
   double offset = 0, dir_x = 1;
   const double speed = 0.6;
-  std::vector<double> frame_ms, coord_ms;
+  std::vector<double> frame_ms, frame_cpu_ms, coord_ms;
   double replans = 0, plan_ms = 0, hard = 0;
   for (auto _ : st) {
     if (walking) {
@@ -520,9 +527,11 @@ void BM_DirectorStep(benchmark::State& st) {
     st.PauseTiming();
     pace();
     st.ResumeTiming();
+    const double c0 = thread_cpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
     dir.step(world, dt, tracked);
     frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    frame_cpu_ms.push_back(thread_cpu_ms() - c0);
     coord_ms.push_back(dir.coordination_stats().last_ms);
     dir.for_each_drone([&](director::Id, const director::Drone& d) {
       replans += d.out.replanned;
@@ -535,6 +544,11 @@ void BM_DirectorStep(benchmark::State& st) {
   st.counters["frame_p50_ms"] = percentile(frame_ms, 0.5);
   st.counters["frame_p90_ms"] = percentile(frame_ms, 0.9);
   st.counters["frame_p99_ms"] = percentile(frame_ms, 0.99);
+  // The engine thread's own CPU time per step: on a shared, loaded machine the wall-clock
+  // tail above is mostly time the thread was preempted, not work the step did.
+  st.counters["cpu_p50_ms"] = percentile(frame_cpu_ms, 0.5);
+  st.counters["cpu_p99_ms"] = percentile(frame_cpu_ms, 0.99);
+  st.counters["cpu_max_ms"] = percentile(frame_cpu_ms, 1.0);
   st.counters["frame_max_ms"] = percentile(frame_ms, 1.0);
   st.counters["coord_p50_ms"] = percentile(coord_ms, 0.5);
   st.counters["replans_per_s"] = frames > 0 ? replans / (frames * dt) : 0;
