@@ -283,11 +283,11 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
   receive_plans();
   const bool tagged = world.map && world.tags && world.scene;
   const auto update = [&](Id id, Drone& d, bool slave) {
-    if (tagged) {
-      world.tags->set_regions(plan_regions(id, slave));
-      world.tags->update(*world.map, world.scene->obstacles());
-    }
-    update_drone(world, id, d, dt);
+    // Synchronous: every drone's regions are tagged before it is looked at, as always.
+    // Asynchronous: only when its path check needs them (plans take the regions by value),
+    // which spares a re-tag of the roadmap per drone and frame.
+    if (tagged && settings_.synchronous) tag_regions(world, id, slave);
+    update_drone(world, id, d, dt, slave);
   };
   // The master first: the slaves plan around where it films from.
   drones_.for_each([&](Id id, Drone& d) {
@@ -297,15 +297,22 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
   drones_.for_each([&](Id id, Drone& d) {
     if (d.spec.role != Role::Master) update(id, d, true);
   });
-  if (tagged) {
+  if (tagged && regions_tagged_) {
     world.tags->set_regions({});
     world.tags->update(*world.map, world.scene->obstacles());
+    regions_tagged_ = false;
   }
   // Plans that landed for drones removed, held or re-asked meanwhile.
   plan_stats_.discarded += static_cast<int64_t>(received_.size());
   received_.clear();
   plan_stats_.pending = 0;
   drones_.for_each([&](Id, const Drone& d) { plan_stats_.pending += d.pending_ticket != 0; });
+}
+
+void Director::tag_regions(const World& w, Id id, bool slave) {
+  w.tags->set_regions(plan_regions(id, slave));
+  w.tags->update(*w.map, w.scene->obstacles());
+  regions_tagged_ = true;
 }
 
 bool Director::path_still_valid(const World& w, const Drone& d) const {
@@ -317,7 +324,7 @@ bool Director::path_still_valid(const World& w, const Drone& d) const {
   return bad_at < done;
 }
 
-void Director::update_drone(const World& w, Id id, Drone& d, double dt) {
+void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool slave) {
   d.out.replanned = false;
   d.out.planning_ms = d.out.smoothing_ms = 0;
   d.out.mode = d.mode;
@@ -345,14 +352,16 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt) {
   // A path about to be replaced by a pending plan is not worth re-checking.
   if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
       !d.needs_plan && d.pending_ticket == 0 &&
-      d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until) && !path_still_valid(w, d))
-    d.needs_plan = true;
-  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) request_plan(w, id, d);
+      d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until)) {
+    if (!settings_.synchronous) tag_regions(w, id, slave);
+    if (!path_still_valid(w, d)) d.needs_plan = true;
+  }
+  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) request_plan(w, id, d, slave);
   d.out.plan_pending = d.pending_ticket != 0;
   follow(w, d, dt);
 }
 
-void Director::submit_plan(const World& w, PlanJob job) {
+void Director::submit_plan(const World& w, PlanJob job, bool slave) {
   ++plan_stats_.requested;
   if (!workers_) workers_ = std::make_unique<PlanWorkers>(settings_.planner_threads);
   PlanSnapshot snap;
@@ -361,7 +370,7 @@ void Director::submit_plan(const World& w, PlanJob job) {
   if (w.map && w.tags && w.scene) {
     // Without an owner the caller keeps the roadmap alive (World::map_owner): alias, no ownership.
     snap.map = w.map_owner ? w.map_owner : std::shared_ptr<const roadmap::Roadmap>(std::shared_ptr<void>(), w.map);
-    snap.regions = w.tags->regions();
+    snap.regions = plan_regions(job.drone, slave);
   }
   if (workers_->submit(std::move(job), std::move(snap))) ++plan_stats_.superseded;
 }

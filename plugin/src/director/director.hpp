@@ -149,12 +149,13 @@ class Director {
 
  private:
   void check_view(const ViewRequest& v) const;
-  void update_drone(const World& w, Id id, Drone& d, double dt);
+  void update_drone(const World& w, Id id, Drone& d, double dt, bool slave);
+  void tag_regions(const World& w, Id id, bool slave);
   bool path_still_valid(const World& w, const Drone& d) const;
   // Planning, in the order a request goes through it (director_motion.cpp, plan_job.cpp).
   PlanJob plan_job(Id id, const Drone& d) const;
-  void request_plan(const World& w, Id id, Drone& d);
-  void submit_plan(const World& w, PlanJob job);
+  void request_plan(const World& w, Id id, Drone& d, bool slave);
+  void submit_plan(const World& w, PlanJob job, bool slave);
   void receive_plans();
   void adopt(Drone& d, PlanOutcome o);
   void start_follower(Drone& d);
@@ -189,7 +190,8 @@ class Director {
   uint64_t plan_tickets_ = 0;      // last ticket handed to a plan request
   PlanningStats plan_stats_;
   std::vector<PlanOutcome> received_;
-  std::optional<Error> plan_error_;  // asynchronous plans that landed, taken up this step
+  std::optional<Error> plan_error_;
+  bool regions_tagged_ = false;  // the shared tags hold some drone's regions until the step ends  // asynchronous plans that landed, taken up this step
   // Last member, so it is destroyed first: its threads are joined before anything else goes.
   std::unique_ptr<PlanWorkers> workers_;
 };

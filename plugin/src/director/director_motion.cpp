@@ -39,7 +39,7 @@ PlanJob Director::plan_job(Id id, const Drone& d) const {
   return job;
 }
 
-void Director::request_plan(const World& w, Id id, Drone& d) {
+void Director::request_plan(const World& w, Id id, Drone& d, bool slave) {
   PlanJob job = plan_job(id, d);
   job.ticket = ++plan_tickets_;
   d.skip_check_until = 0;
@@ -53,7 +53,7 @@ void Director::request_plan(const World& w, Id id, Drone& d) {
     return;
   }
   d.pending_ticket = job.ticket;
-  submit_plan(w, std::move(job));
+  submit_plan(w, std::move(job), slave);
 }
 
 void Director::adopt(Drone& d, PlanOutcome o) {
