@@ -198,14 +198,18 @@ namespace DroneCine.Smoke
             using (var ctx = StudioContext())
             {
                 var drone = ctx.AddDrone(DroneSettings.Default(), At(7, 1.2, 1.4));
+                Assert.True(ctx.IsValid(drone) && !ctx.IsValid(DroneId.None), "drone validity");
                 ctx.RemoveDrone(drone);
+                Assert.True(!ctx.IsValid(drone), "a removed drone id is not valid");
                 var e = Assert.Throws(Status.UnknownId, () => ctx.RemoveDrone(drone), "stale drone remove");
                 Assert.True(e.Message.Length > 10, "a sentence: " + e.Message);
                 Assert.Throws(Status.UnknownId, () => ctx.RequestHold(drone), "stale drone hold");
                 Assert.Throws(Status.UnknownId, () => ctx.GetPath(drone), "stale drone path");
                 var t = ctx.AddTarget(new Vec3(6, 7, 1.6), 0);
+                Assert.True(ctx.IsValid(t) && !ctx.IsValid(TargetId.None), "target validity");
                 ctx.RemoveTarget(t);
-                Assert.Throws(Status.UnknownId, () => ctx.SetTarget(t, new Vec3(1, 1, 1), 0), "stale target");
+                Assert.True(!ctx.IsValid(t), "a removed target id is not valid");
+                Assert.Throws(Status.UnknownId, () => ctx.SetTargetPose(t, new Vec3(1, 1, 1), 0), "stale target");
                 Assert.Throws(Status.InvalidArgument, () => ctx.Step(double.NaN, null), "NaN dt");
                 Assert.Throws(Status.InvalidArgument, () => ctx.Step(0, null), "zero dt");
                 Assert.Throws(Status.BadSettings, () => ctx.AddDrone(new DroneSettings(), At(7, 1.2, 1.4)), "settings not from default");

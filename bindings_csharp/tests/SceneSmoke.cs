@@ -53,6 +53,22 @@ namespace DroneCine.Smoke
                 ctx.LoadScene(xyz, idx, s);
                 var hit = ctx.Raycast(new Vec3(5, 0, 0.5), new Vec3(0, 1, 0), 100);
                 Assert.True(hit.Hit == 1, "ray hits the cube");
+                Assert.True(hit.Kind == HitKind.Mesh && hit.Triangle >= 0 && hit.Obstacle.IsNone, "a mesh hit names its triangle");
+                var d = ObstacleDesc.Default();
+                d.Centre = new Vec3(2, 5, 0.5); d.Radius = 0.25;
+                var ob = ctx.AddObstacle(d);
+                var oh = ctx.Raycast(new Vec3(2, 1, 0.5), new Vec3(0, 1, 0), 100);
+                Assert.True(oh.Kind == HitKind.Obstacle && oh.Obstacle.Equals(ob) && oh.Triangle == -1, "an obstacle hit names its id");
+                Assert.True(ctx.IsValid(ob) && !ctx.IsValid(ObstacleId.None), "obstacle validity");
+                ctx.RemoveObstacle(ob);
+                Assert.True(!ctx.IsValid(ob), "a removed obstacle id is not valid");
+                var miss = ctx.Raycast(new Vec3(5, 1, 2), new Vec3(0, 0, 1), 0.5);
+                Assert.True(miss.Kind == HitKind.None && miss.Triangle == -1, "a miss is HitKind.None");
+                // sizeof(dc_ray_hit) 80, offsetof triangle 64, obstacle 68 (gcc, x86-64).
+                Assert.True(System.Runtime.InteropServices.Marshal.SizeOf(typeof(RayHit)) == 80 &&
+                            System.Runtime.InteropServices.Marshal.OffsetOf(typeof(RayHit), "Triangle").ToInt32() == 64 &&
+                            System.Runtime.InteropServices.Marshal.OffsetOf(typeof(RayHit), "Obstacle").ToInt32() == 68, "RayHit layout");
+                Assert.True(Context.StatusName(Status.Io) == "DC_ERROR_IO" && Context.StatusName((Status)999) == "DC_STATUS_UNKNOWN", "status names");
                 Assert.Near(hit.Distance, 4.5, 1e-4, "distance to cube face");
                 Assert.Near(ctx.Clearance(new Vec3(5, 4.0, 0.8)), 0.5, 1e-6, "clearance to the cube face");
                 Assert.True(!ctx.SegmentVisible(new Vec3(5, 2, 0.5), new Vec3(5, 8, 0.5)), "cube blocks the segment");

@@ -16,7 +16,7 @@ namespace DroneCine.Smoke
         {
             using (var ctx = new Context())
             {
-                var info = ctx.SurfaceInfo(A, B, 1.0, 0.3);
+                var info = ctx.GetSurfaceInfo(A, B, 1.0, 0.3);
                 Assert.True(info.MaxAlpha > 0.3, "max alpha above 0.3");
                 var rnd = new Random(4);
                 for (int i = 0; i < 200; ++i)
@@ -31,7 +31,7 @@ namespace DroneCine.Smoke
                 }
                 var behindB = ctx.DtsToWorld(A, B, 1.0, new DtsCoord(0.3, 0, 0));
                 Assert.Near(behindB.X, 4.0, 1e-9, "theta 0 is behind B at d_s");
-                var one = ctx.Dts1ToWorld(A, 0, 1.0, new DtsCoord(2, 0, 0));
+                var one = ctx.DtsSingleToWorld(A, 0, 1.0, new DtsCoord(2, 0, 0));
                 Assert.Near(one.Y, 2.0, 1e-12, "one target: theta 0 in front");
                 double lo, hi;
                 Assert.True(ctx.Region(0.5, out lo, out hi) == CameraRegion.Apex, "apex region");

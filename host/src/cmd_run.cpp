@@ -38,7 +38,6 @@ const char* mode_name(int m) {
   switch (m) {
     case DC_MODE_FRAMING: return "framing";
     case DC_MODE_SKETCH: return "sketch";
-    case DC_MODE_MANUAL: return "manual";
     default: return "idle";
   }
 }

@@ -67,7 +67,7 @@ MeasuredFraming measure(const Context& ctx, const Setup& su, const dc_vec3& p) {
   dc_framing_metrics fm{};
   dc_framing_target_metrics per[2]{};
   ctx.check(dc_framing_evaluate(ctx.get(), &su.cam, &pose, su.targets, any, 2, &fm, per), "dc_framing_evaluate");
-  for (int i = 0; i < 2; ++i) m.spec[i] = {per[i].screen, per[i].size, per[i].view_azimuth, per[i].view_elevation};
+  for (int i = 0; i < 2; ++i) m.spec[i] = {per[i].screen, per[i].screen_size, per[i].view_azimuth, per[i].view_elevation};
   return m;
 }
 
@@ -76,7 +76,7 @@ MeasuredFraming measure(const Context& ctx, const Setup& su, const dc_vec3& p) {
 dc_framing_spec interpolate(const dc_framing_spec& a, const dc_framing_spec& b, double s) {
   dc_framing_spec out;
   out.screen = {lerp(a.screen.x, b.screen.x, s), lerp(a.screen.y, b.screen.y, s)};
-  out.size = lerp(a.size, b.size, s);
+  out.screen_size = lerp(a.screen_size, b.screen_size, s);
   out.view_azimuth = a.view_azimuth + s * std::remainder(b.view_azimuth - a.view_azimuth, 2 * kPi);
   out.view_elevation = lerp(a.view_elevation, b.view_elevation, s);
   return out;
@@ -108,8 +108,8 @@ void summarise(EvalPath& p) {
   if (p.samples.empty()) return;
   s.min_clearance = s.min_actor_distance = 1e300;
   for (const EvalSample& e : p.samples) {
-    const double g[3] = {e.to_goal.position, e.to_goal.size, e.to_goal.view_angle};
-    const double l[3] = {e.to_linear.position, e.to_linear.size, e.to_linear.view_angle};
+    const double g[3] = {e.to_goal.position, e.to_goal.screen_size, e.to_goal.view_angle};
+    const double l[3] = {e.to_linear.position, e.to_linear.screen_size, e.to_linear.view_angle};
     for (int k = 0; k < 3; ++k) {
       s.mean_goal[k] += g[k];
       s.max_goal[k] = std::max(s.max_goal[k], g[k]);
@@ -297,8 +297,8 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
         out << (p.metric == DC_METRIC_TAU ? "tau" : "euclidean") << ',' << k << ',' << e.s << ',' << e.arc << ',' << e.t
             << ',' << e.position.x << ',' << e.position.y << ',' << e.position.z << ',' << e.yaw << ',' << e.tilt << ','
             << e.orientation_error << ',' << e.dts.alpha / kDeg << ',' << e.dts.phi << ',' << e.dts.theta << ','
-            << e.to_goal.position << ',' << e.to_goal.size << ',' << e.to_goal.view_angle << ',' << e.to_linear.position
-            << ',' << e.to_linear.size << ',' << e.to_linear.view_angle << ',' << e.actor[0].screen.x << ','
+            << e.to_goal.position << ',' << e.to_goal.screen_size << ',' << e.to_goal.view_angle << ',' << e.to_linear.position
+            << ',' << e.to_linear.screen_size << ',' << e.to_linear.view_angle << ',' << e.actor[0].screen.x << ','
             << e.actor[0].screen.y << ',' << e.actor[0].size << ',' << e.actor[1].screen.x << ',' << e.actor[1].screen.y
             << ',' << e.actor[1].size << ',' << e.actor[0].on_screen << ',' << e.actor[0].unoccluded << ','
             << e.actor[1].on_screen << ',' << e.actor[1].unoccluded << ',' << e.both_visible << ',' << e.clearance << ','
@@ -429,7 +429,7 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
         const std::string label = std::string(m == 0 ? "TAU" : "EUCLID") + " S=" + fmt("%.2f", e.s);
         img.text(6, 6, label, {255, 255, 255}, 2);
         img.text(6, h - 14,
-                 "POS " + fmt("%.2f", e.to_goal.position) + " SIZE " + fmt("%.2f", e.to_goal.size) + " VIEW " +
+                 "POS " + fmt("%.2f", e.to_goal.position) + " SIZE " + fmt("%.2f", e.to_goal.screen_size) + " VIEW " +
                      fmt("%.2f", e.to_goal.view_angle) + (e.both_visible ? "" : "  NOT BOTH VISIBLE"),
                  {255, 255, 255}, 1);
         img.save_png(file(std::string("shot_") + (m == 0 ? "tau" : "euclidean") + "_" + std::to_string(c) + ".png"));
@@ -448,8 +448,8 @@ void print_evaluation(const EvaluateOptions& o, const EvalResult& r) {
     std::printf("%-11s (%.2f, %.2f, %.2f)  DTS alpha %.1f deg, phi %.2f, theta %.3f; A at (%.2f, %.2f) size %.3f, "
                 "B at (%.2f, %.2f) size %.3f\n",
                 name, f.position.x, f.position.y, f.position.z, f.dts.alpha / kDeg, f.dts.phi, f.dts.theta,
-                f.spec[0].screen.x, f.spec[0].screen.y, f.spec[0].size, f.spec[1].screen.x, f.spec[1].screen.y,
-                f.spec[1].size);
+                f.spec[0].screen.x, f.spec[0].screen.y, f.spec[0].screen_size, f.spec[1].screen.x, f.spec[1].screen.y,
+                f.spec[1].screen_size);
   };
   view("start", r.start);
   view("goal", r.goal);

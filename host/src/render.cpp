@@ -31,7 +31,7 @@ Rgb shade(const dc_ray_hit& h, const dc_vec3& dir) {
     return {static_cast<uint8_t>(170 + 40 * t), static_cast<uint8_t>(190 + 40 * t), 235};
   }
   double base[3];
-  if (h.kind == 1) {
+  if (h.kind == DC_HIT_OBSTACLE) {
     base[0] = 235; base[1] = 120; base[2] = 40;  // dynamic obstacles stand out in orange
   } else if (h.normal.z > 0.9 && h.point.z < 0.05) {
     const bool dark = (static_cast<int>(std::floor(h.point.x)) + static_cast<int>(std::floor(h.point.y))) & 1;

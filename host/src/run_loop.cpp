@@ -230,7 +230,7 @@ void ScenarioRun::move_world(double t) {
   for (auto& tg : targets_) {
     const Eigen::Vector3d p = tg.track.position(t), v = tg.track.velocity(t);
     if (std::hypot(v.x(), v.y()) > 0.2) tg.yaw = std::atan2(-v.x(), v.y());  // actors face where they walk
-    ctx_.check(dc_target_set(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
+    ctx_.check(dc_target_set_pose(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
     if (tg.path.empty() || std::hypot(tg.path.back().x - p.x(), tg.path.back().y - p.y()) > 0.05) tg.path.push_back(v3(p));
   }
   for (auto& [id, o] : obstacles_) ctx_.check(dc_obstacle_move(ctx_.get(), id, o.centre(t), o.shape.yaw), "moving an obstacle");
@@ -333,7 +333,7 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
     dc_framing_metrics m{};
     if (dc_framing_evaluate(ctx_.get(), &cam, &want, tg.data(), spec.data(), out.framed_count, &m, per.data()) == DC_OK) {
       for (int k = 0; k < out.framed_count; ++k) {
-        spec[k].size = std::max(per[k].size, 1e-3);
+        spec[k].screen_size = std::max(per[k].screen_size, 1e-3);
         spec[k].view_azimuth = per[k].view_azimuth;
         spec[k].view_elevation = std::clamp(per[k].view_elevation, -M_PI / 2, M_PI / 2);
       }

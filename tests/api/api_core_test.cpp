@@ -29,7 +29,12 @@ struct Ctx {
 TEST(ApiCore, VersionAndStatusNames) {
   EXPECT_EQ(dc_abi_version(), DC_ABI_VERSION);
   EXPECT_STREQ(dc_status_name(DC_ERROR_IO), "DC_ERROR_IO");
-  EXPECT_STREQ(dc_status_name(static_cast<dc_status>(999)), "DC_STATUS_UNKNOWN");
+  EXPECT_STREQ(dc_status_name(999), "DC_STATUS_UNKNOWN");
+  EXPECT_STREQ(dc_status_name(-1), "DC_STATUS_UNKNOWN");
+  EXPECT_STREQ(dc_status_name(INT32_MIN), "DC_STATUS_UNKNOWN");
+  EXPECT_STREQ(dc_plan_status_name(-1), "unknown");
+  EXPECT_STREQ(dc_manipulation_kind_name(INT32_MAX), "unknown");
+  EXPECT_EQ(DC_ABI_VERSION, 2);
   EXPECT_EQ(dc_context_create(nullptr), DC_ERROR_NULL_ARGUMENT);
   dc_context_destroy(nullptr);  // accepted and ignored
 }
@@ -172,13 +177,116 @@ TEST(ApiScene, RaycastBatchReportsKinds) {
   dc_ray_hit h[3];
   ASSERT_EQ(dc_scene_raycast(x.c, o, dir, 3, 50, h), DC_OK);
   EXPECT_EQ(h[0].hit, 1);
-  EXPECT_EQ(h[0].kind, 0);
+  EXPECT_EQ(h[0].kind, DC_HIT_MESH);
   EXPECT_NEAR(h[0].distance, 3.5, 1e-5);
+  EXPECT_GE(h[0].triangle, 0);
+  EXPECT_TRUE(DC_ID_IS_NULL(h[0].obstacle));
   EXPECT_EQ(h[1].hit, 1);
-  EXPECT_EQ(h[1].kind, 1);
+  EXPECT_EQ(h[1].kind, DC_HIT_OBSTACLE);
   EXPECT_NEAR(h[1].distance, 3.75, 1e-9);
+  EXPECT_EQ(h[1].triangle, -1);
+  EXPECT_EQ(h[1].obstacle.index, id.index) << "the id the caller was handed, not a slot";
+  EXPECT_EQ(h[1].obstacle.generation, id.generation);
   EXPECT_EQ(h[2].hit, 0);
-  EXPECT_EQ(h[2].primitive, -1);
+  EXPECT_EQ(h[2].kind, DC_HIT_NONE);
+  EXPECT_EQ(h[2].triangle, -1);
+}
+
+// A removed obstacle's slot is reused with a new generation: the hit names the new id.
+TEST(ApiScene, RaycastNamesAReusedObstacleSlotByItsNewId) {
+  Ctx x;
+  x.load_cube();
+  dc_obstacle_desc d = dc_default_obstacle_desc();
+  d.centre = {2, 5, 0.5};
+  d.radius = 0.25;
+  dc_obstacle_id first{}, second{};
+  ASSERT_EQ(dc_obstacle_add(x.c, &d, &first), DC_OK);
+  ASSERT_EQ(dc_obstacle_remove(x.c, first), DC_OK);
+  ASSERT_EQ(dc_obstacle_add(x.c, &d, &second), DC_OK);
+  ASSERT_EQ(second.index, first.index);
+  EXPECT_EQ(dc_obstacle_is_valid(x.c, first), 0);
+  EXPECT_EQ(dc_obstacle_is_valid(x.c, second), 1);
+  const dc_vec3 o{2, 1, 0.5}, dir{0, 1, 0};
+  dc_ray_hit h{};
+  ASSERT_EQ(dc_scene_raycast(x.c, &o, &dir, 1, 50, &h), DC_OK);
+  ASSERT_EQ(h.kind, DC_HIT_OBSTACLE);
+  EXPECT_EQ(h.obstacle.generation, second.generation);
+  EXPECT_EQ(dc_obstacle_is_valid(x.c, h.obstacle), 1);
+}
+
+// Ids: index is 1-based, DC_NULL_ID is none and never live; is_valid follows add/remove and
+// never fails, whatever it is given.
+TEST(ApiCore, NullIdsAndValidity) {
+  Ctx x;
+  const dc_drone_id none_drone = DC_NULL_ID;
+  EXPECT_TRUE(DC_ID_IS_NULL(none_drone));
+  EXPECT_TRUE(DC_ID_IS_NULL(DC_NULL_TARGET_ID));
+  EXPECT_TRUE(DC_ID_IS_NULL(DC_NULL_OBSTACLE_ID));
+  EXPECT_TRUE(DC_ID_IS_NULL(DC_NULL_TRAJECTORY_ID));
+  EXPECT_TRUE(DC_ID_IS_NULL(DC_NULL_FOLLOWER_ID));
+  EXPECT_EQ(dc_drone_is_valid(x.c, none_drone), 0);
+  EXPECT_EQ(dc_drone_is_valid(nullptr, none_drone), 0);
+  EXPECT_EQ(dc_obstacle_is_valid(x.c, DC_NULL_OBSTACLE_ID), 0) << "no scene loaded: nothing is live";
+
+  dc_target_id t{};
+  ASSERT_EQ(dc_target_add(x.c, {1, 2, 1.6}, 0, &t), DC_OK) << x.error();
+  EXPECT_GE(t.index, 1) << "index is 1-based";
+  EXPECT_EQ(dc_target_is_valid(x.c, t), 1);
+  EXPECT_EQ(dc_target_is_valid(x.c, DC_NULL_TARGET_ID), 0);
+  dc_target_id forged = t;
+  forged.generation += 1;
+  EXPECT_EQ(dc_target_is_valid(x.c, forged), 0) << "a wrong generation is not live";
+  forged = {t.index + 100, t.generation};
+  EXPECT_EQ(dc_target_is_valid(x.c, forged), 0) << "never issued";
+  forged = {-3, 1};
+  EXPECT_EQ(dc_target_is_valid(x.c, forged), 0);
+  ASSERT_EQ(dc_target_set_pose(x.c, t, {1, 3, 1.6}, 0.5, {0, 1, 0}), DC_OK) << x.error();
+  ASSERT_EQ(dc_target_remove(x.c, t), DC_OK);
+  EXPECT_EQ(dc_target_is_valid(x.c, t), 0);
+  EXPECT_EQ(dc_target_set_pose(x.c, t, {1, 3, 1.6}, 0.5, {0, 1, 0}), DC_ERROR_UNKNOWN_ID);
+  EXPECT_NE(x.error().find("dc_target_set_pose"), std::string::npos);
+
+  const dc_drone_settings ds = dc_default_drone_settings();
+  const dc_drone_state st{{1, 1, 1}, {0, 0, 0}, 0, 0, 0, 0};
+  dc_drone_id d{};
+  ASSERT_EQ(dc_drone_add(x.c, &ds, &st, &d), DC_OK) << x.error();
+  EXPECT_EQ(dc_drone_is_valid(x.c, d), 1);
+  ASSERT_EQ(dc_drone_remove(x.c, d), DC_OK);
+  EXPECT_EQ(dc_drone_is_valid(x.c, d), 0);
+
+  const dc_vec3 keys[2] = {{0, 0, 1}, {3, 0, 1}};
+  const dc_trajectory_settings ts = dc_default_trajectory_settings();
+  dc_trajectory_id tr = DC_NULL_TRAJECTORY_ID;
+  ASSERT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 2, &ts, &tr), DC_OK) << x.error();
+  const dc_follower_settings fs = dc_default_follower_settings();
+  dc_follower_id f = DC_NULL_FOLLOWER_ID;
+  ASSERT_EQ(dc_follower_create(x.c, tr, &fs, &f), DC_OK) << x.error();
+  EXPECT_EQ(dc_trajectory_is_valid(x.c, tr), 1);
+  EXPECT_EQ(dc_follower_is_valid(x.c, f), 1);
+  ASSERT_EQ(dc_trajectory_destroy(x.c, tr), DC_OK);
+  ASSERT_EQ(dc_follower_destroy(x.c, f), DC_OK);
+  EXPECT_EQ(dc_trajectory_is_valid(x.c, tr), 0);
+  EXPECT_EQ(dc_follower_is_valid(x.c, f), 0);
+}
+
+// The size rule: output structs get size from the caller and a wrong one is refused before
+// anything is written, with the struct named.
+TEST(ApiCore, WrongSizeOnAnOutputStructIsRefusedNamingTheStruct) {
+  Ctx x;
+  x.load_cube();
+  dc_scene_info info{};
+  info.size = static_cast<int32_t>(sizeof info) - 8;
+  info.triangle_count = -7;
+  EXPECT_EQ(dc_scene_get_info(x.c, &info), DC_ERROR_BAD_SETTINGS);
+  EXPECT_EQ(info.triangle_count, -7) << "nothing written";
+  EXPECT_NE(x.error().find("dc_scene_info"), std::string::npos);
+  info.size = sizeof info;
+  ASSERT_EQ(dc_scene_get_info(x.c, &info), DC_OK) << x.error();
+  EXPECT_GT(info.triangle_count, 0);
+  dc_scene_settings st = dc_default_scene_settings();
+  st.size = 4;
+  EXPECT_EQ(dc_scene_load_file(x.c, "x.obj", &st), DC_ERROR_BAD_SETTINGS);
+  EXPECT_NE(x.error().find("dc_scene_settings"), std::string::npos);
 }
 
 // A follower handed a curve in flight: initial_speed through the ABI, and its bad values named.

@@ -28,7 +28,7 @@ TEST(ApiToric, DtsRoundTripThroughTheAbi) {
   std::uniform_real_distribution<double> u(-1, 1);
   const dc_vec3 a{0, 0, 1.7}, b{3, 1, 1.6};
   dc_dts_surface_info info;
-  ASSERT_EQ(dc_dts_surface_info_get(x.c, a, b, 1.0, 0.3, &info), DC_OK) << x.error();
+  ASSERT_EQ(dc_dts_get_surface_info(x.c, a, b, 1.0, 0.3, &info), DC_OK) << x.error();
   for (int i = 0; i < 500; ++i) {
     const dc_dts_coord c{info.max_alpha * (0.05 + 0.95 * (u(g) + 1) / 2), u(g), u(g)};
     dc_vec3 p;
@@ -44,10 +44,10 @@ TEST(ApiToric, DtsRoundTripThroughTheAbi) {
   }
   // One target.
   dc_vec3 p;
-  ASSERT_EQ(dc_dts1_to_world(x.c, a, 0.0, 1.0, {2.0, 0.0, 0.0}, &p), DC_OK);
+  ASSERT_EQ(dc_dts_single_to_world(x.c, a, 0.0, 1.0, {2.0, 0.0, 0.0}, &p), DC_OK);
   EXPECT_NEAR(p.y, 2.0, 1e-12) << "theta 0 is in front of a target facing +Y";
   dc_dts_coord c1;
-  ASSERT_EQ(dc_dts1_from_world(x.c, a, 0.0, 1.0, p, &c1), DC_OK);
+  ASSERT_EQ(dc_dts_single_from_world(x.c, a, 0.0, 1.0, p, &c1), DC_OK);
   EXPECT_NEAR(c1.alpha, 2.0, 1e-12);
 }
 
@@ -143,9 +143,9 @@ TEST(ApiToric, FramingWithAndWithoutAScene) {
   EXPECT_EQ(pt.unoccluded, 0) << "the cube hides the target";
 
   dc_framing_spec bad = s;
-  bad.size = -1;
+  bad.screen_size = -1;
   EXPECT_EQ(dc_framing_evaluate(x.c, &cam, &pose, &t, &bad, 1, &m, nullptr), DC_ERROR_INVALID_ARGUMENT);
-  EXPECT_NE(x.error().find("size"), std::string::npos);
+  EXPECT_NE(x.error().find("screen_size"), std::string::npos);
 }
 
 TEST(ApiToric, BadDtsInputIsAStatusNeverNaN) {

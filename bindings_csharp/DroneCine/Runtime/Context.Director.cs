@@ -53,14 +53,19 @@ namespace DroneCine
             Check(Native.dc_target_remove(Handle, id));
         }
 
-        /// <summary>velocity: m/s, used to anticipate (may be zero).</summary>
-        public void SetTarget(TargetId id, Vec3 position, double yaw, Vec3 velocity)
+        /// <summary>The actor's pose this frame; velocity: m/s, used to anticipate (may be zero).</summary>
+        public void SetTargetPose(TargetId id, Vec3 position, double yaw, Vec3 velocity)
         {
             RequireTarget(id, "id");
-            Check(Native.dc_target_set(Handle, id, position, yaw, velocity));
+            Check(Native.dc_target_set_pose(Handle, id, position, yaw, velocity));
         }
 
-        public void SetTarget(TargetId id, Vec3 position, double yaw) { SetTarget(id, position, yaw, new Vec3(0, 0, 0)); }
+        public void SetTargetPose(TargetId id, Vec3 position, double yaw) { SetTargetPose(id, position, yaw, new Vec3(0, 0, 0)); }
+
+        /// <summary>True if id names a live drone of this context (false for none, stale or foreign ids).</summary>
+        public bool IsValid(DroneId id) { return Native.dc_drone_is_valid(Handle, id) != 0; }
+        /// <summary>True if id names a live target of this context.</summary>
+        public bool IsValid(TargetId id) { return Native.dc_target_is_valid(Handle, id) != 0; }
 
         public void RequestFraming(DroneId drone, ViewRequest view)
         {

@@ -95,6 +95,9 @@ namespace DroneCine
             Check(Native.dc_obstacle_remove(Handle, id));
         }
 
+        /// <summary>True if id names a live obstacle of this context.</summary>
+        public bool IsValid(ObstacleId id) { return Native.dc_obstacle_is_valid(Handle, id) != 0; }
+
         public int ObstacleCount
         {
             get { int n; Check(Native.dc_obstacle_count(Handle, out n)); return n; }

@@ -41,17 +41,18 @@ namespace DroneCine
             return c;
         }
 
-        public Vec3 Dts1ToWorld(Vec3 target, double yaw, double ds, DtsCoord c)
+        /// <summary>"Single": the one-target sphere of section 4.</summary>
+        public Vec3 DtsSingleToWorld(Vec3 target, double yaw, double ds, DtsCoord c)
         {
             Vec3 p;
-            Check(Native.dc_dts1_to_world(Handle, target, yaw, ds, c, out p));
+            Check(Native.dc_dts_single_to_world(Handle, target, yaw, ds, c, out p));
             return p;
         }
 
-        public DtsCoord Dts1FromWorld(Vec3 target, double yaw, double ds, Vec3 p)
+        public DtsCoord DtsSingleFromWorld(Vec3 target, double yaw, double ds, Vec3 p)
         {
             DtsCoord c;
-            Check(Native.dc_dts1_from_world(Handle, target, yaw, ds, p, out c));
+            Check(Native.dc_dts_single_from_world(Handle, target, yaw, ds, p, out c));
             return c;
         }
 
@@ -69,10 +70,10 @@ namespace DroneCine
             return (CameraRegion)r;
         }
 
-        public DtsSurfaceInfo SurfaceInfo(Vec3 a, Vec3 b, double ds, double alpha)
+        public DtsSurfaceInfo GetSurfaceInfo(Vec3 a, Vec3 b, double ds, double alpha)
         {
             DtsSurfaceInfo info;
-            Check(Native.dc_dts_surface_info_get(Handle, a, b, ds, alpha, out info));
+            Check(Native.dc_dts_get_surface_info(Handle, a, b, ds, alpha, out info));
             return info;
         }
 

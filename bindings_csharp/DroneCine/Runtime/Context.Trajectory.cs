@@ -22,6 +22,7 @@ namespace DroneCine
         }
 
         public void DestroyTrajectory(TrajectoryId id) { Check(Native.dc_trajectory_destroy(Handle, id)); }
+        public bool IsValid(TrajectoryId id) { return Native.dc_trajectory_is_valid(Handle, id) != 0; }
 
         public TrajectoryInfo TrajectoryInfo(TrajectoryId id)
         {
@@ -70,6 +71,7 @@ namespace DroneCine
         }
 
         public void DestroyFollower(FollowerId id) { Check(Native.dc_follower_destroy(Handle, id)); }
+        public bool IsValid(FollowerId id) { return Native.dc_follower_is_valid(Handle, id) != 0; }
 
         /// <summary>One LQR command for the drone's state and where it should be now.</summary>
         public DroneCommand ControllerStep(ControllerSettings settings, DroneState state, Reference reference)

@@ -25,7 +25,7 @@ namespace DroneCine
 
     public sealed partial class Context : IDisposable
     {
-        public const int ExpectedAbiVersion = 1;
+        public const int ExpectedAbiVersion = 2;
         private readonly ContextHandle handle = new ContextHandle();
 
         /// <summary>Refuses a library whose ABI differs from the one this wrapper was written for.</summary>
@@ -44,6 +44,8 @@ namespace DroneCine
         }
 
         public static string Version { get { return Native.FromUtf8(Native.dc_version_string()); } }
+        /// <summary>The library's name of a status ("DC_ERROR_IO"); any int is safe.</summary>
+        public static string StatusName(Status s) { return Native.FromUtf8(Native.dc_status_name((int)s)); }
 
         public Context()
         {

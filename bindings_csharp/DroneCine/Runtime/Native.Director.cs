@@ -8,7 +8,7 @@ using System.Runtime.InteropServices;
 namespace DroneCine
 {
     public enum DroneRole : int { Master = 0, Slave = 1 }
-    public enum DroneMode : int { Idle = 0, Framing = 1, Sketch = 2, Manual = 3 }
+    public enum DroneMode : int { Idle = 0, Framing = 1, Sketch = 2 }
 
     [StructLayout(LayoutKind.Sequential)]
     public struct DroneId
@@ -161,7 +161,9 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_drone_remove(ContextHandle ctx, DroneId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_target_add(ContextHandle ctx, Vec3 position, double yaw, out TargetId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_target_remove(ContextHandle ctx, TargetId id);
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_target_set(ContextHandle ctx, TargetId id, Vec3 position, double yaw, Vec3 velocity);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_target_set_pose(ContextHandle ctx, TargetId id, Vec3 position, double yaw, Vec3 velocity);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_drone_is_valid(ContextHandle ctx, DroneId id);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_target_is_valid(ContextHandle ctx, TargetId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern ViewRequest dc_default_view_request();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_drone_request_framing(ContextHandle ctx, DroneId drone, ref ViewRequest view);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_drone_request_sketch(ContextHandle ctx, DroneId drone, [In] Vec3[] points, int count, ref ViewRequest framed);

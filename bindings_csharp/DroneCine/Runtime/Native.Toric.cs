@@ -82,17 +82,17 @@ namespace DroneCine
     public struct FramingSpec
     {
         public Vec2 Screen;
-        public double Size;  // fraction of the screen height
+        public double ScreenSize;  // image diameter / screen height
         public double ViewAzimuth, ViewElevation;  // radians
-        public FramingSpec(Vec2 screen, double size, double azimuth, double elevation)
-        { Screen = screen; Size = size; ViewAzimuth = azimuth; ViewElevation = elevation; }
+        public FramingSpec(Vec2 screen, double screenSize, double azimuth, double elevation)
+        { Screen = screen; ScreenSize = screenSize; ViewAzimuth = azimuth; ViewElevation = elevation; }
     }
 
     [StructLayout(LayoutKind.Sequential)]
     public struct FramingTargetMetrics
     {
         public Vec2 Screen;
-        public double Size, ViewAzimuth, ViewElevation;
+        public double ScreenSize, ViewAzimuth, ViewElevation;
         public double PositionDistance, SizeDistance, ViewDistance;
         public int OnScreen;
         public int Unoccluded;  // 1 visible, 0 hidden, -1 not tested
@@ -101,7 +101,7 @@ namespace DroneCine
     [StructLayout(LayoutKind.Sequential)]
     public struct FramingMetrics
     {
-        public double Position, Size, ViewAngle;
+        public double Position, ScreenSize, ViewAngle;
     }
 
     internal static partial class Native
@@ -111,11 +111,11 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_camera_frustum_contains(ContextHandle ctx, ref Camera cam, ref DronePose pose, [In] Vec3[] points, int count, [Out] int[] inside);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_to_world(ContextHandle ctx, Vec3 a, Vec3 b, double ds, DtsCoord c, out Vec3 p);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_from_world(ContextHandle ctx, Vec3 a, Vec3 b, double ds, Vec3 p, out DtsCoord c, out int onSurface);
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts1_to_world(ContextHandle ctx, Vec3 target, double yaw, double ds, DtsCoord c, out Vec3 p);
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts1_from_world(ContextHandle ctx, Vec3 target, double yaw, double ds, Vec3 p, out DtsCoord c);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_single_to_world(ContextHandle ctx, Vec3 target, double yaw, double ds, DtsCoord c, out Vec3 p);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_single_from_world(ContextHandle ctx, Vec3 target, double yaw, double ds, Vec3 p, out DtsCoord c);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_alpha_from_screen(ContextHandle ctx, Vec2 a, Vec2 b, ref Camera cam, out double alpha);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_region(ContextHandle ctx, double theta, out int region, out double lo, out double hi);
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_surface_info_get(ContextHandle ctx, Vec3 a, Vec3 b, double ds, double alpha, out DtsSurfaceInfo info);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_dts_get_surface_info(ContextHandle ctx, Vec3 a, Vec3 b, double ds, double alpha, out DtsSurfaceInfo info);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern OrientationSettings dc_default_orientation_settings();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_orientation_solve(ContextHandle ctx, Vec3 position, [In] Vec3[] targets, [In] Vec2[] desired, int count, ref Camera cam, ref OrientationSettings s, out OrientationResult result, [Out] TargetResidual[] residuals);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_framing_evaluate(ContextHandle ctx, ref Camera cam, ref DronePose pose, [In] FramedTarget[] targets, [In] FramingSpec[] specs, int count, out FramingMetrics metrics, [Out] FramingTargetMetrics[] perTarget);

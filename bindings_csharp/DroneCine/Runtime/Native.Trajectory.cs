@@ -14,7 +14,8 @@ namespace DroneCine
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        public bool IsNone { get { return Index == 0; } }
+        public static TrajectoryId None { get { return default(TrajectoryId); } }
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -22,7 +23,8 @@ namespace DroneCine
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        public bool IsNone { get { return Index == 0; } }
+        public static FollowerId None { get { return default(FollowerId); } }
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -128,6 +130,7 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern TrajectorySettings dc_default_trajectory_settings();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_smooth(ContextHandle ctx, Vec3[] keys, Portal[] portals, int count, ref TrajectorySettings s, out TrajectoryId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_destroy(ContextHandle ctx, TrajectoryId id);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_trajectory_is_valid(ContextHandle ctx, TrajectoryId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_get_info(ContextHandle ctx, TrajectoryId id, ref TrajectoryInfo info);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_evaluate(ContextHandle ctx, TrajectoryId id, double t, out TrajectorySample s);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_sample_uniform(ContextHandle ctx, TrajectoryId id, int count, [Out] TrajectorySample[] samples);
@@ -136,6 +139,7 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_follower_create(ContextHandle ctx, TrajectoryId trajectory, ref FollowerSettings s, out FollowerId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_follower_step(ContextHandle ctx, FollowerId id, double dt, Vec3 drone, double input, int mode, out FollowGoal goal);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_follower_destroy(ContextHandle ctx, FollowerId id);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_follower_is_valid(ContextHandle ctx, FollowerId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern ControllerSettings dc_default_controller_settings();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_controller_step(ContextHandle ctx, ref ControllerSettings s, ref DroneState state, ref Reference reference, out DroneCommand command);
     }

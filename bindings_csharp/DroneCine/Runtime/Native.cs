@@ -14,7 +14,7 @@ namespace DroneCine
 
     public enum UpAxis : int { Z = 0, Y = 1 }
     public enum ShapeKind : int { Sphere = 0, Box = 1, Capsule = 2 }
-    public enum HitKind : int { Static = 0, Obstacle = 1, Bounds = 2 }
+    public enum HitKind : int { None = 0, Mesh = 1, Obstacle = 2 }
 
     [StructLayout(LayoutKind.Sequential)]
     public struct Vec3
@@ -67,7 +67,8 @@ namespace DroneCine
         public double Distance;
         public Vec3 Point;
         public Vec3 Normal;
-        public int Primitive;
+        public int Triangle;          // HitKind.Mesh: triangle index; -1 otherwise
+        public ObstacleId Obstacle;   // HitKind.Obstacle: the obstacle hit; none otherwise
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -75,7 +76,9 @@ namespace DroneCine
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        // Index is 1-based: 0 is "none" (DC_NULL_ID). Not none does not mean live: Context.IsValid.
+        public bool IsNone { get { return Index == 0; } }
+        public static ObstacleId None { get { return default(ObstacleId); } }
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -100,7 +103,7 @@ namespace DroneCine
 
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_abi_version();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern IntPtr dc_version_string();
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern IntPtr dc_status_name(Status s);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern IntPtr dc_status_name(int s);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_context_create(out IntPtr ctx);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern void dc_context_destroy(IntPtr ctx);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern IntPtr dc_last_error(ContextHandle ctx);
@@ -121,6 +124,7 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_move(ContextHandle ctx, ObstacleId id, Vec3 centre, double yaw);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_remove(ContextHandle ctx, ObstacleId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_count(ContextHandle ctx, out int count);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_obstacle_is_valid(ContextHandle ctx, ObstacleId id);
 
         // UTF-8, NUL-terminated, for const char* parameters (mono's default marshalling is not UTF-8 everywhere).
         internal static byte[] Utf8(string s)

@@ -1,15 +1,34 @@
 /* dronecine.h: the whole public interface of libdronecine, a flat C ABI.
  *
- * Conventions (see DESIGN.md):
+ * Read it top to bottom: it follows an engine's path through the library.
+ *   1. lifecycle and errors      dc_context_create, dc_last_error
+ *   2. scene and roadmap         dc_scene_load_file, dc_obstacle_add, dc_roadmap_build
+ *   3. targets and drones        dc_target_add, dc_target_set_pose, dc_drone_add
+ *   4. requests                  dc_drone_request_framing / _sketch / _hold, dc_drone_make_master
+ *   5. the frame                 dc_step, then dc_step_results
+ *   6. framing library and coordination statistics
+ * After the TOOLKIT banner come the building blocks the director is made of (camera model,
+ * Drone Toric Space, orientation, framing evaluation, manipulators, planners, trajectories,
+ * follower, controller). An engine does not need them to fly drones; they are public so
+ * tools and research code can use one piece at a time. samples/minimal.c walks part 1-5.
+ *
+ * Conventions (docs/conventions.md):
  * - Units: metres, seconds, radians unless a name ends in _deg. World frame: right-handed,
  *   Z up. A camera with yaw 0 and tilt 0 looks along +Y, +X is screen right.
  * - Every call returns dc_status (DC_OK = 0). On failure dc_last_error(ctx) holds a sentence
  *   naming the bad argument and its value. No exception ever crosses this boundary, and the
  *   context stays usable after any error.
- * - Settings structs come from dc_default_*(); their first field `size` must equal
- *   sizeof(struct); a struct that did not come from its default function is refused.
- * - Ids are small values with a generation: a stale id is an error, never another object.
- *   An all-zero id is "none".
+ * - `size` fields: a field named `size` is always the struct's byte size, never anything
+ *   else. Every struct with one carries sizeof(struct) in it whenever it crosses this
+ *   boundary, in either direction, and the library checks it before reading or writing the
+ *   struct: structs passed in come from their dc_default_*() function, which sets it; structs
+ *   the library fills (*_info, *_stats, *_result) get it from the caller
+ *   (dc_scene_info info = {0}; info.size = sizeof info;). Any other value is
+ *   DC_ERROR_BAD_SETTINGS with a sentence naming the struct. So a library whose struct grew
+ *   never reads or writes past the end of an older caller's.
+ * - Ids ({index, generation}) are small values with a generation: a stale id is an error,
+ *   never another object. index is 1-based, so an all-zero id (DC_NULL_ID) is "none" and no
+ *   call ever hands it out for a live object. dc_*_is_valid says whether an id is live.
  * - Threading: one context is used by one thread at a time; different contexts are independent.
  * - Memory: whatever the library hands out (pointers to arrays, strings) stays owned by the
  *   library and is valid until the next mutating call on the same context, unless a
@@ -35,18 +54,39 @@
 extern "C" {
 #endif
 
-/* Bumped whenever a struct layout or a signature changes. Wrappers refuse a mismatch. */
-#define DC_ABI_VERSION 1
+/* The rule: DC_ABI_VERSION changes whenever a struct layout, an enum value or a function
+ * signature or name changes, so a wrapper built for one version never calls into another.
+ * Wrappers compare it with dc_abi_version() at load and refuse a mismatch. 2: the header
+ * reordering and renames of issue 15. */
+#define DC_ABI_VERSION 2
 
 /* ------------------------------------------------------------------------------------ */
-/* Status and errors                                                                      */
+/* Basic types and ids                                                                  */
+/* ------------------------------------------------------------------------------------ */
+
+typedef struct dc_vec3 { double x, y, z; } dc_vec3;
+typedef struct dc_vec2 { double x, y; } dc_vec2;
+
+/* Every id type is {int32_t index; uint32_t generation}. index is 1-based: 0 means "none".
+ * DC_NULL_ID initialises any id type to none (dc_drone_id d = DC_NULL_ID;) and
+ * DC_ID_IS_NULL(id) tests for it; both work from C and C++. A non-null id may still be stale:
+ * ask dc_drone_is_valid and friends. */
+#define DC_NULL_ID {0, 0}
+#define DC_ID_IS_NULL(id) ((id).index == 0)
+
+/* Progress of long work: fraction in [0,1] and a short phase name. Return non-zero to cancel.
+ * Called on the calling thread. */
+typedef int32_t (*dc_progress_fn)(double fraction, const char* phase, void* user);
+
+/* ------------------------------------------------------------------------------------ */
+/* Lifecycle and errors                                                                 */
 /* ------------------------------------------------------------------------------------ */
 
 typedef enum dc_status {
   DC_OK = 0,
   DC_ERROR_NULL_ARGUMENT = 1,    /* a required pointer was NULL */
   DC_ERROR_INVALID_ARGUMENT = 2, /* NaN, out of range, negative size, bad enum value */
-  DC_ERROR_BAD_SETTINGS = 3,     /* settings struct not from dc_default_*() (size mismatch) */
+  DC_ERROR_BAD_SETTINGS = 3,     /* a struct's size field is not its sizeof (not from dc_default_*()) */
   DC_ERROR_UNKNOWN_ID = 4,       /* id never issued, removed, or stale generation */
   DC_ERROR_IO = 5,               /* file missing or unreadable */
   DC_ERROR_BAD_SCENE = 6,        /* mesh empty, NaN vertices, all triangles degenerate ... */
@@ -66,9 +106,6 @@ typedef struct dc_context dc_context;
 DC_API int32_t dc_abi_version(void);
 /* Library version as "major.minor.patch"; static storage. */
 DC_API const char* dc_version_string(void);
-/* Short English name of a status ("DC_ERROR_IO"); static storage. */
-DC_API const char* dc_status_name(dc_status status);
-
 /* Creates a context. *out receives it; release with dc_context_destroy. */
 DC_API dc_status dc_context_create(dc_context** out);
 /* Destroys a context and everything it owns. NULL is accepted and ignored. */
@@ -78,20 +115,12 @@ DC_API void dc_context_destroy(dc_context* ctx);
 DC_API const char* dc_last_error(dc_context* ctx);
 /* Status of the first error recorded since the last dc_last_error, without clearing it. */
 DC_API dc_status dc_last_status(const dc_context* ctx);
+/* Short English name of a status ("DC_ERROR_IO"), "DC_STATUS_UNKNOWN" for any other value
+ * (status is an int so every value a caller passes is safe); static storage. */
+DC_API const char* dc_status_name(int32_t status);
 
 /* ------------------------------------------------------------------------------------ */
-/* Basic types                                                                            */
-/* ------------------------------------------------------------------------------------ */
-
-typedef struct dc_vec3 { double x, y, z; } dc_vec3;
-typedef struct dc_vec2 { double x, y; } dc_vec2;
-
-/* Progress of long work: fraction in [0,1] and a short phase name. Return non-zero to cancel.
- * Called on the calling thread. */
-typedef int32_t (*dc_progress_fn)(double fraction, const char* phase, void* user);
-
-/* ------------------------------------------------------------------------------------ */
-/* Scene                                                                                  */
+/* Scene: static geometry and dynamic obstacles (scene)                                 */
 /* ------------------------------------------------------------------------------------ */
 
 typedef enum dc_up_axis {
@@ -136,37 +165,10 @@ typedef struct dc_scene_info {
 
 DC_API dc_status dc_scene_get_info(dc_context* ctx, dc_scene_info* out);
 
-typedef struct dc_ray_hit {
-  int32_t hit;        /* 1 if something was hit within max_distance */
-  int32_t kind;       /* 0 static mesh, 1 dynamic obstacle, 2 scene bounds */
-  double distance;    /* metres along the ray */
-  dc_vec3 point;      /* world frame */
-  dc_vec3 normal;     /* unit, facing the ray origin */
-  int32_t primitive;  /* triangle index (kind 0) or obstacle index (kind 1); -1 otherwise */
-} dc_ray_hit;
-
-/* Casts count rays (origin, direction need not be unit) against static geometry and dynamic
- * obstacles (not the bounds). */
-DC_API dc_status dc_scene_raycast(dc_context* ctx, const dc_vec3* origins, const dc_vec3* directions,
-                                  int32_t count, double max_distance, dc_ray_hit* out_hits);
-/* *out_visible = 1 if the segment a-b is free of static geometry and dynamic obstacles. */
-DC_API dc_status dc_scene_segment_visible(dc_context* ctx, dc_vec3 a, dc_vec3 b, int32_t* out_visible);
-/* Distance from p to the nearest static triangle or obstacle (FCL); 0 inside a closed mesh
- * or an obstacle. *out_closest receives the nearest surface point (may be NULL). */
-DC_API dc_status dc_scene_clearance(dc_context* ctx, dc_vec3 p, double* out_distance, dc_vec3* out_closest);
-/* *out_collides = 1 if a sphere (centre, radius >= 0) intersects static geometry, an obstacle
- * or lies outside the scene bounds. */
-DC_API dc_status dc_scene_sphere_collides(dc_context* ctx, dc_vec3 centre, double radius, int32_t* out_collides);
-
-/* Free volume of the scene bounds (m^3) outside static geometry and obstacles, estimated
- * from `samples` deterministic random points (1..10^7). */
-DC_API dc_status dc_scene_free_volume(dc_context* ctx, int32_t samples, double* out_m3);
-
-/* ------------------------------------------------------------------------------------ */
-/* Dynamic obstacles                                                                      */
-/* ------------------------------------------------------------------------------------ */
-
+/* A dynamic obstacle: a sphere, box or capsule moved by the caller. Obstacles belong to the
+ * session and survive a scene reload. */
 typedef struct dc_obstacle_id { int32_t index; uint32_t generation; } dc_obstacle_id;
+static const dc_obstacle_id DC_NULL_OBSTACLE_ID = DC_NULL_ID;
 
 typedef enum dc_shape_kind {
   DC_SHAPE_SPHERE = 0,  /* radius */
@@ -190,10 +192,363 @@ DC_API dc_status dc_obstacle_add(dc_context* ctx, const dc_obstacle_desc* desc, 
 /* Moves an obstacle: new centre and yaw; shape and size stay. */
 DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw);
 DC_API dc_status dc_obstacle_remove(dc_context* ctx, dc_obstacle_id id);
+/* 1 if id names a live obstacle of ctx, else 0 (NULL ctx, null, stale or never issued). */
+DC_API int32_t dc_obstacle_is_valid(const dc_context* ctx, dc_obstacle_id id);
 DC_API dc_status dc_obstacle_count(dc_context* ctx, int32_t* out_count);
 
+typedef enum dc_hit_kind {
+  DC_HIT_NONE = 0,     /* nothing within max_distance */
+  DC_HIT_MESH = 1,     /* static mesh: triangle is set */
+  DC_HIT_OBSTACLE = 2, /* dynamic obstacle: obstacle is set */
+  DC_HIT_KIND_FORCE32 = 0x7fffffff
+} dc_hit_kind;
+
+typedef struct dc_ray_hit {
+  int32_t hit;             /* 1 if something was hit within max_distance */
+  int32_t kind;            /* dc_hit_kind */
+  double distance;         /* metres along the ray */
+  dc_vec3 point;           /* world frame */
+  dc_vec3 normal;          /* unit, facing the ray origin */
+  int32_t triangle;        /* DC_HIT_MESH: triangle index in the loaded mesh; -1 otherwise */
+  dc_obstacle_id obstacle; /* DC_HIT_OBSTACLE: the obstacle hit; DC_NULL_ID otherwise */
+} dc_ray_hit;
+
+/* Casts count rays (origin, direction need not be unit) against static geometry and dynamic
+ * obstacles (not the bounds). */
+DC_API dc_status dc_scene_raycast(dc_context* ctx, const dc_vec3* origins, const dc_vec3* directions,
+                                  int32_t count, double max_distance, dc_ray_hit* out_hits);
+/* *out_visible = 1 if the segment a-b is free of static geometry and dynamic obstacles. */
+DC_API dc_status dc_scene_segment_visible(dc_context* ctx, dc_vec3 a, dc_vec3 b, int32_t* out_visible);
+/* Distance from p to the nearest static triangle or obstacle (FCL); 0 inside a closed mesh
+ * or an obstacle. *out_closest receives the nearest surface point (may be NULL). */
+DC_API dc_status dc_scene_clearance(dc_context* ctx, dc_vec3 p, double* out_distance, dc_vec3* out_closest);
+/* *out_collides = 1 if a sphere (centre, radius >= 0) intersects static geometry, an obstacle
+ * or lies outside the scene bounds. */
+DC_API dc_status dc_scene_sphere_collides(dc_context* ctx, dc_vec3 centre, double radius, int32_t* out_collides);
+
+/* Free volume of the scene bounds (m^3) outside static geometry and obstacles, estimated
+ * from `samples` deterministic random points (1..10^7). */
+DC_API dc_status dc_scene_free_volume(dc_context* ctx, int32_t samples, double* out_m3);
+
 /* ------------------------------------------------------------------------------------ */
-/* Camera model, Drone Toric Space, feasible orientation, framing metrics (toric)       */
+/* Roadmap of free space (roadmap)                                                      */
+/* ------------------------------------------------------------------------------------ */
+
+/* Roadmap: overlapping spheres of static free space (radius = clearance - drone_radius), nodes
+ * are portals (the disks where two spheres meet), edges join portals sharing a sphere.
+ * The director plans on it; without one, requests fly straight lines when those are free.
+ * Inspection and the planners themselves are in the toolkit part. See docs/roadmap.md. */
+
+
+typedef struct dc_roadmap_settings {
+  int32_t size;               /* sizeof(dc_roadmap_settings) */
+  uint64_t seed;              /* sampling seed; same seed, same roadmap; default 1 */
+  double drone_radius;        /* metres, > 0; default 0.35 (AR.Drone hull + tracking error) */
+  double min_sphere_radius;   /* metres, > 0; default 0.25 */
+  double max_sphere_radius;   /* metres, >= min; default 2.0 (splits halls into several spheres) */
+  int32_t coverage_samples;   /* consecutive covered random samples that end sampling; default 300 */
+  int32_t max_spheres;        /* 1..40000; default 8000 */
+  int32_t frontier_samples;   /* points probed around each new sphere, 0..1000; default 20 */
+  double min_portal_radius;   /* metres, >= 0; thinner portals are dropped; default 0.1 */
+  int32_t visibility_rays;    /* rays per sphere pair, 1..255; default 8 */
+  double visibility_range;    /* metres between sphere surfaces beyond which pairs count as occluded; 0 = all (default) */
+  int32_t threads;            /* worker threads, 1..64; results do not depend on it; default 2 */
+} dc_roadmap_settings;
+
+DC_API dc_roadmap_settings dc_default_roadmap_settings(void);
+
+/* Builds the roadmap of the loaded scene, or loads it from cache_path (UTF-8, may be NULL for
+ * no cache) when that file was written for the same scene hash and settings. A stale or
+ * corrupt cache is rebuilt and overwritten (dc_roadmap_cache_message says why). progress may
+ * be NULL; returning non-zero from it stops the build with DC_ERROR_CANCELLED, and the
+ * previous roadmap (if any) stays. */
+DC_API dc_status dc_roadmap_build(dc_context* ctx, const dc_roadmap_settings* settings, const char* cache_path,
+                                  dc_progress_fn progress, void* user);
+
+typedef enum dc_cache_outcome {
+  DC_CACHE_NOT_USED = 0,       /* no cache path given */
+  DC_CACHE_LOADED = 1,         /* loaded from the cache */
+  DC_CACHE_BUILT_SAVED = 2,    /* no cache file: built and saved */
+  DC_CACHE_REBUILT = 3,        /* cache stale or corrupt: rebuilt and replaced */
+  DC_CACHE_OUTCOME_FORCE32 = 0x7fffffff
+} dc_cache_outcome;
+
+typedef struct dc_roadmap_stats {
+  int32_t size;                /* sizeof(dc_roadmap_stats), set by the caller */
+  int32_t sphere_count;
+  int32_t node_count;          /* portals */
+  int32_t edge_count;          /* undirected */
+  double mean_sphere_radius;   /* metres */
+  double mean_visibility;      /* mean sphere-pair visibility fraction in [0,1] */
+  double build_seconds;        /* wall time of the last build or load */
+  int32_t cache_outcome;       /* dc_cache_outcome of the last build */
+  int32_t blocked_nodes;       /* nodes touched by obstacles or regions at the last update */
+  int32_t blocked_spheres;
+  int32_t unreachable_nodes;   /* tagged by the last plan's drone motion */
+  uint64_t scene_hash;         /* content hash of the scene it was built for */
+} dc_roadmap_stats;
+
+DC_API dc_status dc_roadmap_get_stats(dc_context* ctx, dc_roadmap_stats* out);
+/* One sentence on what the last build did with its cache. Valid until the next call on ctx. */
+DC_API dc_status dc_roadmap_cache_message(dc_context* ctx, const char** out_message);
+
+/* Half-space normal . x <= offset (normal need not be unit); a region is the intersection
+ * of its planes. */
+typedef struct dc_plane { dc_vec3 normal; double offset; } dc_plane;
+/* Replaces the caller's convex no-fly regions (e.g. another drone's frustum): planes holds
+ * region_count groups of plane_counts[i] planes each. region_count 0 clears them. */
+DC_API dc_status dc_roadmap_set_regions(dc_context* ctx, const dc_plane* planes, const int32_t* plane_counts,
+                                        int32_t region_count);
+/* Re-tags nodes against the current obstacles and regions (plans and checks do this too). */
+DC_API dc_status dc_roadmap_update(dc_context* ctx);
+
+/* ------------------------------------------------------------------------------------ */
+/* Targets and drones (director)                                                        */
+/* ------------------------------------------------------------------------------------ */
+
+/* The director (paper section 3) keeps drones and targets, turns requests into paths,
+ * C4 trajectories and commands. An engine calls, each frame: dc_target_set_pose for each
+ * actor, dc_step (with the tracked drone states), then dc_step_results (the commands). */
+
+typedef struct dc_target_id { int32_t index; uint32_t generation; } dc_target_id;
+static const dc_target_id DC_NULL_TARGET_ID = DC_NULL_ID;
+
+/* position: the framed point (head), m, world frame; yaw: facing, rad (0 faces +Y). */
+DC_API dc_status dc_target_add(dc_context* ctx, dc_vec3 position, double yaw, dc_target_id* out_id);
+DC_API dc_status dc_target_remove(dc_context* ctx, dc_target_id id);
+/* The actor's pose this frame. velocity: m/s, used to anticipate (may be zero). */
+DC_API dc_status dc_target_set_pose(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity);
+/* 1 if id names a live target of ctx, else 0 (NULL ctx, null, stale or never issued). */
+DC_API int32_t dc_target_is_valid(const dc_context* ctx, dc_target_id id);
+
+typedef struct dc_drone_id { int32_t index; uint32_t generation; } dc_drone_id;
+static const dc_drone_id DC_NULL_DRONE_ID = DC_NULL_ID;
+
+typedef enum dc_role { DC_ROLE_MASTER = 0, DC_ROLE_SLAVE = 1, DC_ROLE_FORCE32 = 0x7fffffff } dc_role;
+typedef enum dc_mode {
+  DC_MODE_IDLE = 0,    /* hovering where it was told to hold */
+  DC_MODE_FRAMING = 1, /* flying to and keeping a framing of one or two targets */
+  DC_MODE_SKETCH = 2,  /* following a sketched path at the user's speed */
+  DC_MODE_FORCE32 = 0x7fffffff
+} dc_mode;
+
+/* The autopilot model of a drone and its LQR tracking weights (paper 6.4); used by the
+ * director for every drone (dc_drone_settings.control) and by dc_controller_step. */
+typedef struct dc_controller_settings {
+  int32_t size;                   /* sizeof(dc_controller_settings) */
+  double period;                  /* s between commands, (0, 1]; default 1/30 */
+  double max_tilt;                /* rad, roll/pitch at command 1; default 12 deg */
+  double max_vertical_speed;      /* m/s at command 1; default 1 */
+  double max_yaw_rate;            /* rad/s at command 1; default 100 deg/s */
+  double attitude_time_constant;  /* s, first-order tilt response; default 0.15 */
+  double vertical_time_constant;  /* s; default 0.3 */
+  double yaw_time_constant;       /* s; default 0.2 */
+  double drag;                    /* 1/s, linear drag; default 0.5 */
+  int32_t has_gimbal;             /* 1 (default): gimbal_tilt is commanded; 0: always 0 */
+  double gimbal_min;              /* rad, camera tilt interval; default -80 deg */
+  double gimbal_max;              /* rad; default 20 deg */
+  double weight_position;         /* LQR state weights (per m, m/s, rad squared) ... */
+  double weight_velocity;
+  double weight_tilt;
+  double weight_tilt_command;     /* ... and command weights (per unit command squared) */
+  double weight_altitude;
+  double weight_vertical_velocity;
+  double weight_vertical_command;
+  double weight_yaw;
+  double weight_yaw_rate;
+  double weight_yaw_command;
+} dc_controller_settings;
+
+DC_API dc_controller_settings dc_default_controller_settings(void);
+
+/* A drone's measured state. roll > 0: right side down; pitch > 0: nose up (radians); yaw and
+ * yaw_rate in dronecine's convention (0 looks along +Y, > 0 turns counter-clockwise). */
+typedef struct dc_drone_state {
+  dc_vec3 position;  /* m, world frame */
+  dc_vec3 velocity;  /* m/s, world frame */
+  double roll, pitch, yaw, yaw_rate;
+} dc_drone_state;
+
+
+typedef struct dc_drone_settings {
+  int32_t size;            /* sizeof(dc_drone_settings) */
+  double fov_h;            /* rad, horizontal camera FOV; default 78 deg (AR.Drone 2.0: 92 deg diagonal) */
+  double aspect;           /* width / height; default 16/9 */
+  double tilt_min;         /* rad, gimbal interval; default 0 (fixed camera) */
+  double tilt_max;         /* rad; default 0 */
+  double safety_distance;  /* m, never closer to a target; default 1 */
+  double radius;           /* m, hull plus tracking error; default 0.35 */
+  double max_speed;        /* m/s along trajectories; default 2 */
+  double max_acceleration; /* m/s^2; default 1.5 */
+  int32_t role;            /* dc_role; default master (only the first master added stays master) */
+  dc_controller_settings control; /* autopilot model and LQR weights; gimbal taken from tilt_min/max */
+} dc_drone_settings;
+
+DC_API dc_drone_settings dc_default_drone_settings(void);
+DC_API dc_status dc_drone_add(dc_context* ctx, const dc_drone_settings* settings, const dc_drone_state* initial,
+                              dc_drone_id* out_id);
+DC_API dc_status dc_drone_remove(dc_context* ctx, dc_drone_id id);
+/* 1 if id names a live drone of ctx, else 0 (NULL ctx, null, stale or never issued). */
+DC_API int32_t dc_drone_is_valid(const dc_context* ctx, dc_drone_id id);
+
+/* ------------------------------------------------------------------------------------ */
+/* Requests: what each drone should film (director)                                     */
+/* ------------------------------------------------------------------------------------ */
+
+/* A framing: targets, their desired screen positions ([-1,1]^2, +y up) and the view angle
+ * (phi, theta of the Drone Toric Space, each in [-1,1]); one target also takes a distance. */
+typedef struct dc_view_request {
+  int32_t size;            /* sizeof(dc_view_request) */
+  int32_t target_count;    /* 1 or 2; default 2 */
+  dc_target_id targets[2];
+  dc_vec2 screen[2];       /* default (-1/3, 0) and (1/3, 0): the thirds */
+  double distance;         /* m, one target only (>= safety distance); default 3 */
+  double phi;              /* default 0.1: slightly above */
+  double theta;            /* default 0.5: apex view */
+  double occlusion_weight; /* w_o in [0,1] of the tau-space planner; default 0.5 */
+} dc_view_request;
+
+DC_API dc_view_request dc_default_view_request(void);
+DC_API dc_status dc_drone_request_framing(dc_context* ctx, dc_drone_id drone, const dc_view_request* view);
+/* points: the user's 3D sketch (m, world frame, heights included), count >= 2, copied.
+ * framed: targets to keep framed along the way, or NULL (camera looks ahead). */
+DC_API dc_status dc_drone_request_sketch(dc_context* ctx, dc_drone_id drone, const dc_vec3* points, int32_t count,
+                                         const dc_view_request* framed);
+DC_API dc_status dc_drone_request_hold(dc_context* ctx, dc_drone_id drone);
+/* m/s along a sketched path, clamped to [0, max_speed]. */
+DC_API dc_status dc_drone_set_speed_input(dc_context* ctx, dc_drone_id drone, double speed);
+/* Makes a drone the master; the previous master becomes a slave (section 7). It takes effect
+ * at once: a slave inside the new master's shot with no framing free of it stands by just
+ * outside the shot, across its nearest side (docs/coordination.md). */
+DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone);
+
+/* ------------------------------------------------------------------------------------ */
+/* The frame: dc_step (director)                                                        */
+/* ------------------------------------------------------------------------------------ */
+
+typedef struct dc_tracked_drone {
+  dc_drone_id id;
+  dc_drone_state state;
+  double gimbal_tilt; /* rad, as measured */
+} dc_tracked_drone;
+
+/* Advances the director by dt seconds (0 < dt <= 1) with the tracked drones (drones not
+ * listed keep their last state). Replans when a path would collide or the targets moved. */
+DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tracked, int32_t count);
+
+/* ------------------------------------------------------------------------------------ */
+/* Results of the last step (director)                                                  */
+/* ------------------------------------------------------------------------------------ */
+
+/* AR.Drone 2.0 inputs, each in [-1, 1], with AT*PCMD's signs so a link forwards them as is:
+ * roll > 0 tilts right, pitch > 0 nose up (moves backwards), vertical_speed > 0 climbs,
+ * yaw_rate > 0 turns clockwise seen from above. gimbal_tilt: rad within the gimbal interval. */
+typedef struct dc_command {
+  double roll, pitch, vertical_speed, yaw_rate;
+  double gimbal_tilt;
+} dc_command;
+
+typedef enum dc_plan_status {
+  DC_PLAN_EXACT = 0,         /* path found between the requested endpoints */
+  DC_PLAN_APPROXIMATE = 1,   /* best effort: an endpoint was snapped to the roadmap */
+  DC_PLAN_NO_PATH = 2,
+  DC_PLAN_INVALID_START = 3, /* start inside an obstacle or outside the bounds */
+  DC_PLAN_INVALID_GOAL = 4,
+  DC_PLAN_TIMEOUT = 5,       /* max_expansions reached */
+  DC_PLAN_STATUS_FORCE32 = 0x7fffffff
+} dc_plan_status;
+
+typedef enum dc_smooth_status {
+  DC_SMOOTH_OPTIMAL = 0,        /* Ipopt converged */
+  DC_SMOOTH_APPROXIMATE = 1,    /* iteration limit / acceptable stop: best feasible iterate */
+  DC_SMOOTH_SOLVER_FAILED = 2,  /* Ipopt failed: the curve through the given key points */
+  DC_SMOOTH_NOT_OPTIMISED = 3,  /* no free key point, or optimise = 0 */
+  DC_SMOOTH_STATUS_FORCE32 = 0x7fffffff
+} dc_smooth_status;
+
+typedef struct dc_drone_output {
+  dc_drone_id id;
+  int32_t mode;            /* dc_mode */
+  int32_t role;            /* dc_role */
+  int32_t plan_status;     /* dc_plan_status of the last plan */
+  int32_t smooth_status;   /* dc_smooth_status of the last smoothing */
+  int32_t replanned;       /* 1 if a new path was planned in this step */
+  int32_t replans;         /* plans since the request */
+  dc_command command;      /* send this to the drone */
+  dc_vec3 goal;            /* m, the reference point tracked now */
+  dc_vec3 goal_velocity;   /* m/s */
+  double goal_yaw;         /* rad */
+  double goal_tilt;        /* rad */
+  dc_vec3 viewpoint;       /* m, where the request puts the drone (end of the path) */
+  double progress;         /* fraction of the path's arc length done */
+  double orientation_residual; /* mean screen error of the framed targets (normalised units) */
+  double planning_ms;      /* spent in this step */
+  double smoothing_ms;
+  int32_t framing;         /* slaves: index of the library framing assigned, -1 none */
+  int32_t hard_conflicts;  /* conflicts of the current assignment involving this drone */
+  int32_t soft_conflicts;
+  int32_t framed_count;    /* targets the camera frames now (0: none) */
+  dc_target_id framed[2];  /* ... which ones */
+  dc_vec2 framed_screen[2];/* ... and where on screen they are wanted */
+} dc_drone_output;
+
+/* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,
+ * dc_drone_add or dc_drone_remove. */
+DC_API dc_status dc_step_results(dc_context* ctx, const dc_drone_output** out, int32_t* out_count);
+/* The drone's planned polyline (portal centres), valid until the next mutating call. */
+DC_API dc_status dc_drone_get_path(dc_context* ctx, dc_drone_id drone, const dc_vec3** out_points, int32_t* out_count);
+/* count >= 2 positions along the drone's current smoothed trajectory, uniform in time;
+ * *out_written = 0 when it has none. */
+DC_API dc_status dc_drone_sample_trajectory(dc_context* ctx, dc_drone_id drone, int32_t count, dc_vec3* out_positions,
+                                            int32_t* out_written);
+
+/* ------------------------------------------------------------------------------------ */
+/* Framing library and multi-drone coordination (coordinate)                            */
+/* ------------------------------------------------------------------------------------ */
+
+/* With a framing library loaded and at least one slave, every dc_step assigns the slaves a
+ * framing around the master's targets (min-conflict first, local repair after), flies them
+ * there and plans them around the master's frustum. dc_drone_make_master switches. */
+
+/* Loads and validates a framing library (JSON, see samples/framings.json); replaces the
+ * previous one only if the file is valid. */
+DC_API dc_status dc_framing_library_load(dc_context* ctx, const char* path);
+DC_API dc_status dc_framing_library_count(dc_context* ctx, int32_t* out_count);
+
+typedef struct dc_framing_info {
+  int32_t size;          /* sizeof(dc_framing_info), set by the caller */
+  char name[64];         /* UTF-8, NUL-terminated (truncated) */
+  int32_t target_count;  /* 1 or 2 */
+  int32_t subject;       /* one-target framings: 0 = A, 1 = B */
+  double alpha_min, alpha_max; /* rad (two targets) or m (one target: distance) */
+  double phi_min, phi_max;
+  double theta_min, theta_max;
+} dc_framing_info;
+
+DC_API dc_status dc_framing_library_get(dc_context* ctx, int32_t index, dc_framing_info* out);
+
+typedef struct dc_coordination_stats {
+  int32_t size;             /* sizeof(dc_coordination_stats), set by the caller */
+  int32_t active;           /* 1 if the last step coordinated slaves */
+  int32_t assignments;      /* full min-conflict runs so far */
+  int32_t repairs;          /* local repairs that reassigned someone */
+  int32_t last_reassigned;  /* drones reassigned in the last step */
+  int32_t hard_conflicts;   /* in the current assignment */
+  int32_t soft_conflicts;
+  double last_ms;           /* coordination time in the last step */
+} dc_coordination_stats;
+
+DC_API dc_status dc_coordination_get_stats(dc_context* ctx, dc_coordination_stats* out);
+
+/* ==================================================================================== */
+/*                                                                                      */
+/*   TOOLKIT: the building blocks behind dc_step, one piece at a time.                  */
+/*   Nothing above needs anything below.                                               */
+/*                                                                                      */
+/* ==================================================================================== */
+
+/* ------------------------------------------------------------------------------------ */
+/* Camera model (geometry)                                                              */
 /* ------------------------------------------------------------------------------------ */
 
 /* Camera model: horizontal FOV, aspect, normalised screen coordinates in [-1,1]^2 (+x right,
@@ -223,6 +578,11 @@ DC_API dc_status dc_camera_project(dc_context* ctx, const dc_camera* camera, con
 DC_API dc_status dc_camera_frustum_contains(dc_context* ctx, const dc_camera* camera, const dc_drone_pose* pose,
                                             const dc_vec3* points, int32_t count, int32_t* out_inside);
 
+
+/* ------------------------------------------------------------------------------------ */
+/* Drone Toric Space (toric)                                                            */
+/* ------------------------------------------------------------------------------------ */
+
 /* Drone Toric Space coordinate (paper section 4, docs/toric.md). Two targets: alpha is the
  * angle (radians) under which the camera sees A and B; one target: alpha is the sphere radius
  * (metres). phi in [-1,1]: 0 at the targets' height, +1 above, -1 below. theta in [-1,1]:
@@ -248,7 +608,7 @@ typedef enum dc_camera_region {
 } dc_camera_region;
 
 /* World position of a two-target DTS coordinate; a, b: targets (metres, world frame), d_s:
- * safety distance (metres, > 0). alpha must be in (0, max_alpha] (dc_dts_surface_info). */
+ * safety distance (metres, > 0). alpha must be in (0, max_alpha] (dc_dts_get_surface_info). */
 DC_API dc_status dc_dts_to_world(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, dc_dts_coord c, dc_vec3* out);
 /* DTS coordinate of a world position. Positions on no surface (closer than d_s to a target,
  * inside the max_alpha sphere, on the axis beyond the safety points) get the coordinate of the
@@ -256,10 +616,11 @@ DC_API dc_status dc_dts_to_world(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d
  * whether p itself round-trips. */
 DC_API dc_status dc_dts_from_world(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, dc_vec3 p, dc_dts_coord* out,
                                    int32_t* out_on_surface);
-/* One target facing yaw (radians, 0 faces +Y): a sphere of radius alpha >= d_s. */
-DC_API dc_status dc_dts1_to_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_dts_coord c, dc_vec3* out);
-/* alpha is the distance, raised to d_s inside the safety sphere. */
-DC_API dc_status dc_dts1_from_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_vec3 p, dc_dts_coord* out);
+/* "single": the one-target space of section 4, a sphere of radius alpha >= d_s around a
+ * target facing yaw (radians, 0 faces +Y), instead of the two-target toric surfaces. */
+DC_API dc_status dc_dts_single_to_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_dts_coord c, dc_vec3* out);
+/* One-target coordinate of p: alpha is the distance, raised to d_s inside the safety sphere. */
+DC_API dc_status dc_dts_single_from_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_vec3 p, dc_dts_coord* out);
 /* Angle (radians) between the view rays through two screen positions. */
 DC_API dc_status dc_dts_alpha_from_screen(dc_context* ctx, dc_vec2 screen_a, dc_vec2 screen_b, const dc_camera* camera,
                                           double* out_alpha);
@@ -276,8 +637,13 @@ typedef struct dc_dts_surface_info {
 } dc_dts_surface_info;
 
 /* Properties of the surface of angle alpha (radians) for targets a, b and safety d_s. */
-DC_API dc_status dc_dts_surface_info_get(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, double alpha,
+DC_API dc_status dc_dts_get_surface_info(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, double alpha,
                                          dc_dts_surface_info* out);
+
+/* ------------------------------------------------------------------------------------ */
+/* Feasible orientation (orientation)                                                   */
+/* ------------------------------------------------------------------------------------ */
+
 
 /* Feasible orientation (paper section 4.1, Algorithm 1): roll = pitch = 0, yaw free, tilt
  * clamped to [tilt_min, tilt_max] (a fixed camera is [0, 0]). */
@@ -313,6 +679,10 @@ DC_API dc_status dc_orientation_solve(dc_context* ctx, dc_vec3 position, const d
                                       const dc_orientation_settings* settings, dc_orientation_result* out,
                                       dc_target_residual* out_residuals);
 
+/* ------------------------------------------------------------------------------------ */
+/* Framing evaluation (framing)                                                         */
+/* ------------------------------------------------------------------------------------ */
+
 /* Framing metrics (the paper's three distances, each 0 when matching, 2 when opposite). */
 typedef struct dc_framed_target {
   dc_vec3 position; /* metres, world frame: the point framed */
@@ -322,14 +692,14 @@ typedef struct dc_framed_target {
 
 typedef struct dc_framing_spec {
   dc_vec2 screen;        /* wanted normalised screen position */
-  double size;           /* wanted image diameter / screen height, > 0 */
+  double screen_size;    /* wanted image diameter / screen height, > 0 */
   double view_azimuth;   /* radians: 0 seen from the front, > 0 from the target's left */
   double view_elevation; /* radians, |e| <= pi/2: > 0 seen from above */
 } dc_framing_spec;
 
 typedef struct dc_framing_target_metrics {
   dc_vec2 screen;
-  double size;
+  double screen_size;                  /* image diameter / screen height, actual */
   double view_azimuth, view_elevation; /* radians, actual */
   double position_distance, size_distance, view_distance; /* each in [0, 2] */
   int32_t on_screen;  /* 1 inside the frustum */
@@ -337,7 +707,7 @@ typedef struct dc_framing_target_metrics {
 } dc_framing_target_metrics;
 
 typedef struct dc_framing_metrics {
-  double position, size, view_angle; /* means over targets, each in [0, 2] */
+  double position, screen_size, view_angle; /* mean distances over targets, each in [0, 2] */
 } dc_framing_metrics;
 
 /* Evaluates a framing of count >= 1 targets from pose. Occlusion uses the loaded scene (static
@@ -412,64 +782,8 @@ DC_API dc_status dc_manipulate(dc_context* ctx, const dc_manipulation* m, dc_man
 DC_API const char* dc_manipulation_kind_name(int32_t kind);
 
 /* ------------------------------------------------------------------------------------ */
-/* Roadmap and planners (roadmap, plan)                                                 */
+/* Roadmap inspection and planners (roadmap, plan)                                      */
 /* ------------------------------------------------------------------------------------ */
-
-/* Roadmap: overlapping spheres of static free space (radius = clearance - drone_radius), nodes
- * are portals (the disks where two spheres meet), edges join portals sharing a sphere.
- * Planners return polylines through portal centres. See docs/roadmap.md. */
-
-typedef struct dc_roadmap_settings {
-  int32_t size;               /* sizeof(dc_roadmap_settings) */
-  uint64_t seed;              /* sampling seed; same seed, same roadmap; default 1 */
-  double drone_radius;        /* metres, > 0; default 0.35 (AR.Drone hull + tracking error) */
-  double min_sphere_radius;   /* metres, > 0; default 0.25 */
-  double max_sphere_radius;   /* metres, >= min; default 2.0 (splits halls into several spheres) */
-  int32_t coverage_samples;   /* consecutive covered random samples that end sampling; default 300 */
-  int32_t max_spheres;        /* 1..40000; default 8000 */
-  int32_t frontier_samples;   /* points probed around each new sphere, 0..1000; default 20 */
-  double min_portal_radius;   /* metres, >= 0; thinner portals are dropped; default 0.1 */
-  int32_t visibility_rays;    /* rays per sphere pair, 1..255; default 8 */
-  double visibility_range;    /* metres between sphere surfaces beyond which pairs count as occluded; 0 = all (default) */
-  int32_t threads;            /* worker threads, 1..64; results do not depend on it; default 2 */
-} dc_roadmap_settings;
-
-DC_API dc_roadmap_settings dc_default_roadmap_settings(void);
-
-/* Builds the roadmap of the loaded scene, or loads it from cache_path (UTF-8, may be NULL for
- * no cache) when that file was written for the same scene hash and settings. A stale or
- * corrupt cache is rebuilt and overwritten (dc_roadmap_cache_message says why). progress may
- * be NULL; returning non-zero from it stops the build with DC_ERROR_CANCELLED, and the
- * previous roadmap (if any) stays. */
-DC_API dc_status dc_roadmap_build(dc_context* ctx, const dc_roadmap_settings* settings, const char* cache_path,
-                                  dc_progress_fn progress, void* user);
-
-typedef enum dc_cache_outcome {
-  DC_CACHE_NOT_USED = 0,       /* no cache path given */
-  DC_CACHE_LOADED = 1,         /* loaded from the cache */
-  DC_CACHE_BUILT_SAVED = 2,    /* no cache file: built and saved */
-  DC_CACHE_REBUILT = 3,        /* cache stale or corrupt: rebuilt and replaced */
-  DC_CACHE_OUTCOME_FORCE32 = 0x7fffffff
-} dc_cache_outcome;
-
-typedef struct dc_roadmap_stats {
-  int32_t size;                /* sizeof(dc_roadmap_stats), set by the caller */
-  int32_t sphere_count;
-  int32_t node_count;          /* portals */
-  int32_t edge_count;          /* undirected */
-  double mean_sphere_radius;   /* metres */
-  double mean_visibility;      /* mean sphere-pair visibility fraction in [0,1] */
-  double build_seconds;        /* wall time of the last build or load */
-  int32_t cache_outcome;       /* dc_cache_outcome of the last build */
-  int32_t blocked_nodes;       /* nodes touched by obstacles or regions at the last update */
-  int32_t blocked_spheres;
-  int32_t unreachable_nodes;   /* tagged by the last plan's drone motion */
-  uint64_t scene_hash;         /* content hash of the scene it was built for */
-} dc_roadmap_stats;
-
-DC_API dc_status dc_roadmap_get_stats(dc_context* ctx, dc_roadmap_stats* out);
-/* One sentence on what the last build did with its cache. Valid until the next call on ctx. */
-DC_API dc_status dc_roadmap_cache_message(dc_context* ctx, const char** out_message);
 
 typedef struct dc_sphere { dc_vec3 centre; double radius; } dc_sphere;  /* metres, world frame */
 typedef struct dc_portal {
@@ -490,26 +804,6 @@ DC_API dc_status dc_roadmap_get_edges(dc_context* ctx, dc_roadmap_edge* out, int
 DC_API dc_status dc_roadmap_get_node_flags(dc_context* ctx, int32_t* out, int32_t capacity, int32_t* count);
 /* Fraction in [0,1] of unobstructed rays between two spheres (static geometry only). */
 DC_API dc_status dc_roadmap_sphere_visibility(dc_context* ctx, int32_t sphere_a, int32_t sphere_b, double* out);
-
-/* Half-space normal . x <= offset (normal need not be unit); a region is the intersection
- * of its planes. */
-typedef struct dc_plane { dc_vec3 normal; double offset; } dc_plane;
-/* Replaces the caller's convex no-fly regions (e.g. another drone's frustum): planes holds
- * region_count groups of plane_counts[i] planes each. region_count 0 clears them. */
-DC_API dc_status dc_roadmap_set_regions(dc_context* ctx, const dc_plane* planes, const int32_t* plane_counts,
-                                        int32_t region_count);
-/* Re-tags nodes against the current obstacles and regions (plans and checks do this too). */
-DC_API dc_status dc_roadmap_update(dc_context* ctx);
-
-typedef enum dc_plan_status {
-  DC_PLAN_EXACT = 0,         /* path found between the requested endpoints */
-  DC_PLAN_APPROXIMATE = 1,   /* best effort: an endpoint was snapped to the roadmap */
-  DC_PLAN_NO_PATH = 2,
-  DC_PLAN_INVALID_START = 3, /* start inside an obstacle or outside the bounds */
-  DC_PLAN_INVALID_GOAL = 4,
-  DC_PLAN_TIMEOUT = 5,       /* max_expansions reached */
-  DC_PLAN_STATUS_FORCE32 = 0x7fffffff
-} dc_plan_status;
 
 typedef enum dc_plan_metric {
   DC_METRIC_TAU = 0,       /* paper 6.1: [1 + w_o O] D_tau in (alpha, phi, theta, z) */
@@ -579,10 +873,12 @@ typedef enum dc_path_kind { DC_PATH_FRAMING = 0, DC_PATH_SKETCH = 1, DC_PATH_KIN
  * if still safe, else 0 and *out_first_bad_segment = i (points i..i+1). out_first_bad_segment may be NULL. */
 DC_API dc_status dc_plan_check(dc_context* ctx, int32_t kind, int32_t* out_valid, int32_t* out_first_bad_segment);
 /* Short English name of a dc_plan_status ("exact", "no path", ...); static storage. */
+/* Short English name of a dc_plan_status ("exact", "no path", ...), "unknown" for any other
+ * value; static storage. */
 DC_API const char* dc_plan_status_name(int32_t status);
 
 /* ------------------------------------------------------------------------------------ */
-/* Trajectories and control (trajectory, control)                                       */
+/* Trajectories (trajectory)                                                            */
 /* ------------------------------------------------------------------------------------ */
 
 /* Trajectories: C4 piecewise quintic curves through a planner's key points, each interior key
@@ -590,18 +886,12 @@ DC_API const char* dc_plan_status_name(int32_t status);
  * then re-timed so speed and acceleration stay within the limits. A trajectory is owned by
  * the context until dc_trajectory_destroy (or dc_context_destroy). */
 typedef struct dc_trajectory_id { int32_t index; uint32_t generation; } dc_trajectory_id;
+static const dc_trajectory_id DC_NULL_TRAJECTORY_ID = DC_NULL_ID;
 
 /* Key points move inside dc_portal disks (declared with the roadmap: a plan result's portals
  * go straight in): centre (metres, world frame), normal (non-zero, need not be unit), radius
  * (metres, >= 0; 0 pins the point); sphere_a / sphere_b are ignored here. */
 
-typedef enum dc_smooth_status {
-  DC_SMOOTH_OPTIMAL = 0,        /* Ipopt converged */
-  DC_SMOOTH_APPROXIMATE = 1,    /* iteration limit / acceptable stop: best feasible iterate */
-  DC_SMOOTH_SOLVER_FAILED = 2,  /* Ipopt failed: the curve through the given key points */
-  DC_SMOOTH_NOT_OPTIMISED = 3,  /* no free key point, or optimise = 0 */
-  DC_SMOOTH_STATUS_FORCE32 = 0x7fffffff
-} dc_smooth_status;
 
 typedef struct dc_trajectory_settings {
   int32_t size;             /* sizeof(dc_trajectory_settings) */
@@ -622,11 +912,14 @@ DC_API dc_trajectory_settings dc_default_trajectory_settings(void);
 
 /* Smooths count >= 2 key points (world frame). portals: NULL (no freedom) or count entries, the
  * first and last ignored (the ends are fixed); each interior key point must lie in its disk.
- * Starts and ends at rest. *out_id receives the new trajectory. */
+ * The curve starts with settings->start_velocity / start_acceleration (default: at rest) and
+ * ends at rest. *out_id receives the new trajectory. */
 DC_API dc_status dc_trajectory_smooth(dc_context* ctx, const dc_vec3* key_points, const dc_portal* portals,
                                       int32_t count, const dc_trajectory_settings* settings,
                                       dc_trajectory_id* out_id);
 DC_API dc_status dc_trajectory_destroy(dc_context* ctx, dc_trajectory_id id);
+/* 1 if id names a live trajectory of ctx, else 0. */
+DC_API int32_t dc_trajectory_is_valid(const dc_context* ctx, dc_trajectory_id id);
 
 typedef struct dc_trajectory_info {
   int32_t size;                /* sizeof(dc_trajectory_info), set by the caller */
@@ -664,10 +957,16 @@ DC_API dc_status dc_trajectory_sample_uniform(dc_context* ctx, dc_trajectory_id 
 DC_API dc_status dc_trajectory_get_key_points(dc_context* ctx, dc_trajectory_id id, dc_vec3* out_points,
                                               double* out_times, int32_t capacity, int32_t* out_count);
 
+
+/* ------------------------------------------------------------------------------------ */
+/* Time-free follower (trajectory)                                                      */
+/* ------------------------------------------------------------------------------------ */
+
 /* Time-free following (paper 6.4): the caller drives the speed along the curve; each step
  * tracks the curve point closest to the drone (only forward) and returns the goal ahead. A
  * follower keeps its trajectory alive even if the trajectory id is destroyed. */
 typedef struct dc_follower_id { int32_t index; uint32_t generation; } dc_follower_id;
+static const dc_follower_id DC_NULL_FOLLOWER_ID = DC_NULL_ID;
 
 typedef enum dc_follow_input {
   DC_FOLLOW_ACCELERATION = 0, /* input: acceleration along the path, m/s^2 */
@@ -705,44 +1004,16 @@ DC_API dc_status dc_follower_create(dc_context* ctx, dc_trajectory_id trajectory
 DC_API dc_status dc_follower_step(dc_context* ctx, dc_follower_id id, double dt, dc_vec3 drone_position,
                                   double input, int32_t mode, dc_follow_goal* out_goal);
 DC_API dc_status dc_follower_destroy(dc_context* ctx, dc_follower_id id);
+/* 1 if id names a live follower of ctx, else 0. */
+DC_API int32_t dc_follower_is_valid(const dc_context* ctx, dc_follower_id id);
 
-/* LQR tracking controller for an AR.Drone 2.0-like quadrotor (paper 6.4). Stateless per call;
- * gains are solved from the discrete Riccati equation when the settings change and cached. */
-typedef struct dc_controller_settings {
-  int32_t size;                   /* sizeof(dc_controller_settings) */
-  double period;                  /* s between commands, (0, 1]; default 1/30 */
-  double max_tilt;                /* rad, roll/pitch at command 1; default 12 deg */
-  double max_vertical_speed;      /* m/s at command 1; default 1 */
-  double max_yaw_rate;            /* rad/s at command 1; default 100 deg/s */
-  double attitude_time_constant;  /* s, first-order tilt response; default 0.15 */
-  double vertical_time_constant;  /* s; default 0.3 */
-  double yaw_time_constant;       /* s; default 0.2 */
-  double drag;                    /* 1/s, linear drag; default 0.5 */
-  int32_t has_gimbal;             /* 1 (default): gimbal_tilt is commanded; 0: always 0 */
-  double gimbal_min;              /* rad, camera tilt interval; default -80 deg */
-  double gimbal_max;              /* rad; default 20 deg */
-  double weight_position;         /* LQR state weights (per m, m/s, rad squared) ... */
-  double weight_velocity;
-  double weight_tilt;
-  double weight_tilt_command;     /* ... and command weights (per unit command squared) */
-  double weight_altitude;
-  double weight_vertical_velocity;
-  double weight_vertical_command;
-  double weight_yaw;
-  double weight_yaw_rate;
-  double weight_yaw_command;
-} dc_controller_settings;
+/* ------------------------------------------------------------------------------------ */
+/* Tracking controller (control)                                                        */
+/* ------------------------------------------------------------------------------------ */
 
-DC_API dc_controller_settings dc_default_controller_settings(void);
-
-/* A drone's measured state. roll > 0: right side down; pitch > 0: nose up (radians); yaw and
- * yaw_rate in dronecine's convention (0 looks along +Y, > 0 turns counter-clockwise). */
-typedef struct dc_drone_state {
-  dc_vec3 position;  /* m, world frame */
-  dc_vec3 velocity;  /* m/s, world frame */
-  double roll, pitch, yaw, yaw_rate;
-} dc_drone_state;
-
+/* LQR tracking controller for an AR.Drone 2.0-like quadrotor (paper 6.4), settings in
+ * dc_controller_settings (above, with the drones). Stateless per call; gains are solved from
+ * the discrete Riccati equation when the settings change and cached. */
 /* What the drone should do now: typically dc_trajectory_evaluate at the current time, or a
  * dc_follow_goal (jerk zero). yaw in dronecine's convention; gimbal_tilt rad, > 0 looks up. */
 typedef struct dc_reference {
@@ -751,173 +1022,8 @@ typedef struct dc_reference {
   double gimbal_tilt;
 } dc_reference;
 
-/* AR.Drone 2.0 inputs, each in [-1, 1], with AT*PCMD's signs so a link forwards them as is:
- * roll > 0 tilts right, pitch > 0 nose up (moves backwards), vertical_speed > 0 climbs,
- * yaw_rate > 0 turns clockwise seen from above. gimbal_tilt: rad within the gimbal interval. */
-typedef struct dc_command {
-  double roll, pitch, vertical_speed, yaw_rate;
-  double gimbal_tilt;
-} dc_command;
-
 DC_API dc_status dc_controller_step(dc_context* ctx, const dc_controller_settings* settings,
                                     const dc_drone_state* state, const dc_reference* reference, dc_command* out);
-
-/* ------------------------------------------------------------------------------------ */
-/* Drones, targets, director and dc_step (director)                                     */
-/* ------------------------------------------------------------------------------------ */
-
-/* The director (paper section 3) keeps drones and targets, turns requests into paths,
- * C4 trajectories and commands. An engine calls, each frame: dc_targets_set ... (actors),
- * dc_step (with the tracked drone states), then dc_step_results (the commands). */
-
-typedef struct dc_drone_id { int32_t index; uint32_t generation; } dc_drone_id;
-typedef struct dc_target_id { int32_t index; uint32_t generation; } dc_target_id;
-
-typedef enum dc_role { DC_ROLE_MASTER = 0, DC_ROLE_SLAVE = 1, DC_ROLE_FORCE32 = 0x7fffffff } dc_role;
-typedef enum dc_mode {
-  DC_MODE_IDLE = 0,    /* hovering where it was told to hold */
-  DC_MODE_FRAMING = 1, /* flying to and keeping a framing of one or two targets */
-  DC_MODE_SKETCH = 2,  /* following a sketched path at the user's speed */
-  DC_MODE_MANUAL = 3,  /* through-the-lens manipulation */
-  DC_MODE_FORCE32 = 0x7fffffff
-} dc_mode;
-
-typedef struct dc_drone_settings {
-  int32_t size;            /* sizeof(dc_drone_settings) */
-  double fov_h;            /* rad, horizontal camera FOV; default 78 deg (AR.Drone 2.0: 92 deg diagonal) */
-  double aspect;           /* width / height; default 16/9 */
-  double tilt_min;         /* rad, gimbal interval; default 0 (fixed camera) */
-  double tilt_max;         /* rad; default 0 */
-  double safety_distance;  /* m, never closer to a target; default 1 */
-  double radius;           /* m, hull plus tracking error; default 0.35 */
-  double max_speed;        /* m/s along trajectories; default 2 */
-  double max_acceleration; /* m/s^2; default 1.5 */
-  int32_t role;            /* dc_role; default master (only the first master added stays master) */
-  dc_controller_settings control; /* autopilot model and LQR weights; gimbal taken from tilt_min/max */
-} dc_drone_settings;
-
-DC_API dc_drone_settings dc_default_drone_settings(void);
-DC_API dc_status dc_drone_add(dc_context* ctx, const dc_drone_settings* settings, const dc_drone_state* initial,
-                              dc_drone_id* out_id);
-DC_API dc_status dc_drone_remove(dc_context* ctx, dc_drone_id id);
-
-/* position: the framed point (head), m, world frame; yaw: facing, rad (0 faces +Y). */
-DC_API dc_status dc_target_add(dc_context* ctx, dc_vec3 position, double yaw, dc_target_id* out_id);
-DC_API dc_status dc_target_remove(dc_context* ctx, dc_target_id id);
-/* velocity: m/s, used to anticipate (may be zero). */
-DC_API dc_status dc_target_set(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity);
-
-/* A framing: targets, their desired screen positions ([-1,1]^2, +y up) and the view angle
- * (phi, theta of the Drone Toric Space, each in [-1,1]); one target also takes a distance. */
-typedef struct dc_view_request {
-  int32_t size;            /* sizeof(dc_view_request) */
-  int32_t target_count;    /* 1 or 2; default 2 */
-  dc_target_id targets[2];
-  dc_vec2 screen[2];       /* default (-1/3, 0) and (1/3, 0): the thirds */
-  double distance;         /* m, one target only (>= safety distance); default 3 */
-  double phi;              /* default 0.1: slightly above */
-  double theta;            /* default 0.5: apex view */
-  double occlusion_weight; /* w_o in [0,1] of the tau-space planner; default 0.5 */
-} dc_view_request;
-
-DC_API dc_view_request dc_default_view_request(void);
-DC_API dc_status dc_drone_request_framing(dc_context* ctx, dc_drone_id drone, const dc_view_request* view);
-/* points: the user's 3D sketch (m, world frame, heights included), count >= 2, copied.
- * framed: targets to keep framed along the way, or NULL (camera looks ahead). */
-DC_API dc_status dc_drone_request_sketch(dc_context* ctx, dc_drone_id drone, const dc_vec3* points, int32_t count,
-                                         const dc_view_request* framed);
-DC_API dc_status dc_drone_request_hold(dc_context* ctx, dc_drone_id drone);
-/* m/s along a sketched path, clamped to [0, max_speed]. */
-DC_API dc_status dc_drone_set_speed_input(dc_context* ctx, dc_drone_id drone, double speed);
-
-typedef struct dc_tracked_drone {
-  dc_drone_id id;
-  dc_drone_state state;
-  double gimbal_tilt; /* rad, as measured */
-} dc_tracked_drone;
-
-/* Advances the director by dt seconds (0 < dt <= 1) with the tracked drones (drones not
- * listed keep their last state). Replans when a path would collide or the targets moved. */
-DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tracked, int32_t count);
-
-typedef struct dc_drone_output {
-  dc_drone_id id;
-  int32_t mode;            /* dc_mode */
-  int32_t role;            /* dc_role */
-  int32_t plan_status;     /* dc_plan_status of the last plan: 0 exact, 1 approximate, 2 no path, 3 invalid start, 4 invalid goal, 5 timeout */
-  int32_t smooth_status;   /* dc_smooth_status of the last smoothing */
-  int32_t replanned;       /* 1 if a new path was planned in this step */
-  int32_t replans;         /* plans since the request */
-  dc_command command;      /* send this to the drone */
-  dc_vec3 goal;            /* m, the reference point tracked now */
-  dc_vec3 goal_velocity;   /* m/s */
-  double goal_yaw;         /* rad */
-  double goal_tilt;        /* rad */
-  dc_vec3 viewpoint;       /* m, where the request puts the drone (end of the path) */
-  double progress;         /* fraction of the path's arc length done */
-  double orientation_residual; /* mean screen error of the framed targets (normalised units) */
-  double planning_ms;      /* spent in this step */
-  double smoothing_ms;
-  int32_t framing;         /* slaves: index of the library framing assigned, -1 none */
-  int32_t hard_conflicts;  /* conflicts of the current assignment involving this drone */
-  int32_t soft_conflicts;
-  int32_t framed_count;    /* targets the camera frames now (0: none) */
-  dc_target_id framed[2];  /* ... which ones */
-  dc_vec2 framed_screen[2];/* ... and where on screen they are wanted */
-} dc_drone_output;
-
-/* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,
- * dc_drone_add or dc_drone_remove. */
-DC_API dc_status dc_step_results(dc_context* ctx, const dc_drone_output** out, int32_t* out_count);
-/* The drone's planned polyline (portal centres), valid until the next mutating call. */
-DC_API dc_status dc_drone_get_path(dc_context* ctx, dc_drone_id drone, const dc_vec3** out_points, int32_t* out_count);
-/* count >= 2 positions along the drone's current smoothed trajectory, uniform in time;
- * *out_written = 0 when it has none. */
-DC_API dc_status dc_drone_sample_trajectory(dc_context* ctx, dc_drone_id drone, int32_t count, dc_vec3* out_positions,
-                                            int32_t* out_written);
-/* Makes a drone the master; the previous master becomes a slave (section 7). It takes effect
- * at once: a slave inside the new master's shot with no framing free of it stands by just
- * outside the shot, across its nearest side (docs/coordination.md). */
-DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone);
-
-/* ------------------------------------------------------------------------------------ */
-/* Multi-drone coordination (coordinate)                                                */
-/* ------------------------------------------------------------------------------------ */
-
-/* With a framing library loaded and at least one slave, every dc_step assigns the slaves a
- * framing around the master's targets (min-conflict first, local repair after), flies them
- * there and plans them around the master's frustum. dc_drone_make_master switches. */
-
-/* Loads and validates a framing library (JSON, see samples/framings.json); replaces the
- * previous one only if the file is valid. */
-DC_API dc_status dc_framing_library_load(dc_context* ctx, const char* path);
-DC_API dc_status dc_framing_library_count(dc_context* ctx, int32_t* out_count);
-
-typedef struct dc_framing_info {
-  int32_t size;          /* sizeof(dc_framing_info), set by the caller */
-  char name[64];         /* UTF-8, NUL-terminated (truncated) */
-  int32_t target_count;  /* 1 or 2 */
-  int32_t subject;       /* one-target framings: 0 = A, 1 = B */
-  double alpha_min, alpha_max; /* rad (two targets) or m (one target: distance) */
-  double phi_min, phi_max;
-  double theta_min, theta_max;
-} dc_framing_info;
-
-DC_API dc_status dc_framing_library_get(dc_context* ctx, int32_t index, dc_framing_info* out);
-
-typedef struct dc_coordination_stats {
-  int32_t size;             /* sizeof(dc_coordination_stats), set by the caller */
-  int32_t active;           /* 1 if the last step coordinated slaves */
-  int32_t assignments;      /* full min-conflict runs so far */
-  int32_t repairs;          /* local repairs that reassigned someone */
-  int32_t last_reassigned;  /* drones reassigned in the last step */
-  int32_t hard_conflicts;   /* in the current assignment */
-  int32_t soft_conflicts;
-  double last_ms;           /* coordination time in the last step */
-} dc_coordination_stats;
-
-DC_API dc_status dc_coordination_get_stats(dc_context* ctx, dc_coordination_stats* out);
-
 #ifdef __cplusplus
 }
 #endif

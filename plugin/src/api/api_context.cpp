@@ -10,7 +10,7 @@ extern "C" {
 DC_API int32_t dc_abi_version(void) { return DC_ABI_VERSION; }
 DC_API const char* dc_version_string(void) { return "0.1.0"; }
 
-DC_API const char* dc_status_name(dc_status s) {
+DC_API const char* dc_status_name(int32_t s) {
   switch (s) {
     case DC_OK: return "DC_OK";
     case DC_ERROR_NULL_ARGUMENT: return "DC_ERROR_NULL_ARGUMENT";

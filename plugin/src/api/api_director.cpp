@@ -133,6 +133,14 @@ DC_API dc_status dc_drone_remove(dc_context* ctx, dc_drone_id id) {
   return guarded(ctx, "dc_drone_remove", [&] { ctx->director.remove_drone(to_id(id)); });
 }
 
+DC_API int32_t dc_drone_is_valid(const dc_context* ctx, dc_drone_id id) {
+  return ctx && ctx->director.has_drone(to_id(id)) ? 1 : 0;
+}
+
+DC_API int32_t dc_target_is_valid(const dc_context* ctx, dc_target_id id) {
+  return ctx && ctx->director.has_target(to_id(id)) ? 1 : 0;
+}
+
 DC_API dc_status dc_target_add(dc_context* ctx, dc_vec3 position, double yaw, dc_target_id* out_id) {
   return guarded(ctx, "dc_target_add", [&] {
     require(out_id, "out_id");
@@ -150,8 +158,8 @@ DC_API dc_status dc_target_remove(dc_context* ctx, dc_target_id id) {
   return guarded(ctx, "dc_target_remove", [&] { ctx->director.remove_target(to_id(id)); });
 }
 
-DC_API dc_status dc_target_set(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity) {
-  return guarded(ctx, "dc_target_set", [&] {
+DC_API dc_status dc_target_set_pose(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity) {
+  return guarded(ctx, "dc_target_set_pose", [&] {
     require_finite(yaw, "yaw");
     director::Target t;
     t.position = to_vec(position, "position");

@@ -39,6 +39,28 @@ scene::Shape to_shape(const dc_obstacle_desc& d) {
   return s;
 }
 
+// The core reports an obstacle hit by slot index; the caller gets the id it was handed.
+void fill_hit(const scene::Scene& sc, const scene::Hit& hit, dc_ray_hit& h) {
+  h.hit = 1;
+  h.distance = hit.t;
+  h.point = from_vec(hit.point);
+  h.normal = from_vec(hit.normal);
+  switch (hit.kind) {
+    case scene::HitKind::Static:
+      h.kind = DC_HIT_MESH;
+      h.triangle = hit.primitive;
+      break;
+    case scene::HitKind::Obstacle: {
+      const auto id = sc.obstacles().id_at_index(hit.primitive);
+      h.kind = DC_HIT_OBSTACLE;
+      h.obstacle = {id.index, id.generation};
+      break;
+    }
+    case scene::HitKind::Bounds:
+      fail(Status::Internal, "a ray reported a scene-bounds hit, which dc_scene_raycast does not test");
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -102,15 +124,8 @@ DC_API dc_status dc_scene_raycast(dc_context* ctx, const dc_vec3* origins, const
       if (!(d.norm() > 0)) fail(Status::InvalidArgument, "directions[", i, "] has zero length");
       dc_ray_hit& h = out_hits[i];
       h = dc_ray_hit{};
-      h.primitive = -1;
-      if (auto hit = sc.raycast(o, d, max_distance)) {
-        h.hit = 1;
-        h.kind = static_cast<int32_t>(hit->kind);
-        h.distance = hit->t;
-        h.point = from_vec(hit->point);
-        h.normal = from_vec(hit->normal);
-        h.primitive = hit->primitive;
-      }
+      h.triangle = -1;
+      if (auto hit = sc.raycast(o, d, max_distance)) fill_hit(sc, *hit, h);
     }
   });
 }
@@ -176,6 +191,10 @@ DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 ce
 
 DC_API dc_status dc_obstacle_remove(dc_context* ctx, dc_obstacle_id id) {
   return guarded(ctx, "dc_obstacle_remove", [&] { require_scene(ctx).obstacles().remove(to_id(id)); });
+}
+
+DC_API int32_t dc_obstacle_is_valid(const dc_context* ctx, dc_obstacle_id id) {
+  return ctx && ctx->scene && ctx->scene->obstacles().contains(to_id(id)) ? 1 : 0;
 }
 
 DC_API dc_status dc_obstacle_count(dc_context* ctx, int32_t* out_count) {

@@ -120,15 +120,15 @@ DC_API dc_status dc_dts_from_world(dc_context* ctx, dc_vec3 a, dc_vec3 b, double
   });
 }
 
-DC_API dc_status dc_dts1_to_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_dts_coord c, dc_vec3* out) {
-  return guarded(ctx, "dc_dts1_to_world", [&] {
+DC_API dc_status dc_dts_single_to_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_dts_coord c, dc_vec3* out) {
+  return guarded(ctx, "dc_dts_single_to_world", [&] {
     require(out, "out");
     *out = from_vec(toric::dts_to_world(one_target(target, yaw, d_s), to_coord(c)));
   });
 }
 
-DC_API dc_status dc_dts1_from_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_vec3 p, dc_dts_coord* out) {
-  return guarded(ctx, "dc_dts1_from_world", [&] {
+DC_API dc_status dc_dts_single_from_world(dc_context* ctx, dc_vec3 target, double yaw, double d_s, dc_vec3 p, dc_dts_coord* out) {
+  return guarded(ctx, "dc_dts_single_from_world", [&] {
     require(out, "out");
     *out = from_coord(toric::world_to_dts(one_target(target, yaw, d_s), to_vec(p, "p")));
   });
@@ -154,9 +154,9 @@ DC_API dc_status dc_dts_region(dc_context* ctx, double theta, int32_t* out_regio
   });
 }
 
-DC_API dc_status dc_dts_surface_info_get(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, double alpha,
+DC_API dc_status dc_dts_get_surface_info(dc_context* ctx, dc_vec3 a, dc_vec3 b, double d_s, double alpha,
                                          dc_dts_surface_info* out) {
-  return guarded(ctx, "dc_dts_surface_info_get", [&] {
+  return guarded(ctx, "dc_dts_get_surface_info", [&] {
     require(out, "out");
     const toric::TwoTargets t = two_targets(a, b, d_s);
     const toric::TwoTargetSurface s(t, alpha);
@@ -220,7 +220,9 @@ DC_API dc_status dc_framing_evaluate(dc_context* ctx, const dc_camera* camera, c
     std::vector<framing::TargetSpec> s(count);
     for (int32_t i = 0; i < count; ++i) {
       t[i] = {to_vec(targets[i].position, "targets[i].position"), targets[i].radius, targets[i].yaw};
-      s[i] = {{specs[i].screen.x, specs[i].screen.y}, specs[i].size, specs[i].view_azimuth, specs[i].view_elevation};
+      if (!(specs[i].screen_size > 0 && std::isfinite(specs[i].screen_size)))
+        fail(Status::InvalidArgument, "specs[", i, "].screen_size must be > 0, got ", specs[i].screen_size);
+      s[i] = {{specs[i].screen.x, specs[i].screen.y}, specs[i].screen_size, specs[i].view_azimuth, specs[i].view_elevation};
     }
     const framing::FramingMetrics m = framing::evaluate_framing(cam, to_pose(pose), t, s, ctx->scene.get());
     *out = {m.position, m.size, m.view_angle};

@@ -117,6 +117,10 @@ DC_API dc_status dc_trajectory_destroy(dc_context* ctx, dc_trajectory_id id) {
   return guarded(ctx, "dc_trajectory_destroy", [&] { ctx->trajectory.trajectories.remove(to_slot(id)); });
 }
 
+DC_API int32_t dc_trajectory_is_valid(const dc_context* ctx, dc_trajectory_id id) {
+  return ctx && ctx->trajectory.trajectories.contains(to_slot(id)) ? 1 : 0;
+}
+
 DC_API dc_status dc_trajectory_get_info(dc_context* ctx, dc_trajectory_id id, dc_trajectory_info* out) {
   return guarded(ctx, "dc_trajectory_get_info", [&] {
     require_settings(out, "out");
@@ -210,6 +214,10 @@ DC_API dc_status dc_follower_step(dc_context* ctx, dc_follower_id id, double dt,
 
 DC_API dc_status dc_follower_destroy(dc_context* ctx, dc_follower_id id) {
   return guarded(ctx, "dc_follower_destroy", [&] { ctx->trajectory.followers.remove(to_slot(id)); });
+}
+
+DC_API int32_t dc_follower_is_valid(const dc_context* ctx, dc_follower_id id) {
+  return ctx && ctx->trajectory.followers.contains(to_slot(id)) ? 1 : 0;
 }
 
 DC_API dc_controller_settings dc_default_controller_settings(void) {

@@ -36,13 +36,26 @@ void require(const T* p, const char* name) {
   if (!p) fail(Status::NullArgument, name, " is NULL");
 }
 
-// Settings structs must come from their dc_default_*() function: the size field says so.
+// The header's `size` rule: every struct with a size field carries its sizeof both ways.
+// The sentence names the struct type, so a caller mixing up two structs sees which one.
+#define DC_SIZED_STRUCTS(X)                                                                              \
+  X(dc_scene_settings) X(dc_scene_info) X(dc_obstacle_desc) X(dc_roadmap_settings) X(dc_roadmap_stats) \
+  X(dc_controller_settings) X(dc_drone_settings) X(dc_view_request) X(dc_framing_info)                  \
+  X(dc_coordination_stats) X(dc_camera) X(dc_orientation_settings) X(dc_manipulation)                  \
+  X(dc_manipulation_result) X(dc_framing_plan_request) X(dc_sketch_plan_request) X(dc_plan_result)     \
+  X(dc_trajectory_settings) X(dc_trajectory_info) X(dc_follower_settings)
+#define DC_STRUCT_NAME(T) \
+  inline const char* struct_name(const T*) { return #T; }
+DC_SIZED_STRUCTS(DC_STRUCT_NAME)
+#undef DC_STRUCT_NAME
+
+// Input structs come from their dc_default_*() function; output structs get size from the caller.
 template <typename T>
 void require_settings(const T* p, const char* name) {
   require(p, name);
   if (p->size != static_cast<int32_t>(sizeof(T)))
-    fail(Status::BadSettings, name, "->size is ", p->size, " but sizeof is ", sizeof(T),
-         ": initialise it from its dc_default_* function");
+    fail(Status::BadSettings, name, "->size is ", p->size, " but sizeof(", struct_name(p), ") is ", sizeof(T),
+         ": take input structs from their dc_default_* function and set size = sizeof on output structs");
 }
 
 inline void require_finite(double v, const char* name) {

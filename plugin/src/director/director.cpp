@@ -277,7 +277,7 @@ void Director::update_drone(const World& w, Drone& d, double dt) {
       if (bad_at >= done) d.needs_plan = true;
     }
   }
-  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) plan(w, d);
+  if (d.needs_plan && d.mode != Mode::Idle) plan(w, d);
   follow(w, d, dt);
 }
 

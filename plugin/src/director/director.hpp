@@ -67,11 +67,13 @@ class Director {
   Drone& drone(Id id) { return drones_.get(id); }
   const Drone& drone(Id id) const { return drones_.get(id); }
   int drone_count() const { return drones_.count(); }
+  bool has_drone(Id id) const { return drones_.contains(id); }
 
   Id add_target(const Target& t);
   void remove_target(Id id);
   void set_target(Id id, const Target& t);
   const Target& target(Id id) const { return targets_.get(id); }
+  bool has_target(Id id) const { return targets_.contains(id); }
 
   void request_framing(Id drone, const ViewRequest& view);
   void request_sketch(Id drone, std::vector<Vec3> points, const ViewRequest* framed);

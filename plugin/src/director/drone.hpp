@@ -20,7 +20,7 @@ using geometry::Vec3;
 using Id = common::SlotId;
 
 enum class Role : int { Master = 0, Slave = 1 };
-enum class Mode : int { Idle = 0, Framing = 1, Sketch = 2, Manual = 3 };
+enum class Mode : int { Idle = 0, Framing = 1, Sketch = 2 };
 
 struct DroneSpec {
   geometry::DroneModel model;          // camera, gimbal tilt interval, safety distance to targets

@@ -44,6 +44,8 @@ class ObstacleSet {
   const Shape& get(ObstacleId id) const { return slots_.get(id); }
   // Live obstacle by 1-based slot index (as reported by queries); no generation check.
   const Shape& at_index(int32_t index) const { return slots_.at_index(index); }
+  ObstacleId id_at_index(int32_t index) const { return slots_.id_at_index(index); }
+  bool contains(ObstacleId id) const { return slots_.contains(id); }
   int32_t count() const { return slots_.count(); }
   // Version bumped on every change, so dependants (the roadmap tags) know to refresh.
   uint64_t version() const { return version_; }
