@@ -1,5 +1,5 @@
 # Installs the built project into a scratch prefix and builds samples/minimal.c against the
-# installed package config, then runs it on the default scene.
+# installed package config, then runs it on the default scene and checks what it printed.
 set(prefix ${BUILD_DIR}/install-test/prefix)
 set(work ${BUILD_DIR}/install-test/build)
 file(REMOVE_RECURSE ${BUILD_DIR}/install-test)
@@ -27,5 +27,11 @@ execute_process(COMMAND ${work}/minimal ${prefix}/share/dronecine/samples/scenes
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(rc)
-  message(FATAL_ERROR "minimal failed (${rc}):\n${err}")
+  message(FATAL_ERROR "minimal failed (${rc}):\n${out}\n${err}")
 endif()
+# The walk must have happened, not just exited 0: a roadmap, goals along the way, arrival.
+foreach(expected "roadmap: [1-9][0-9]* spheres" "t= 0.00 s  goal" "DC_ERROR_IO" "the drone reached its viewpoint")
+  if(NOT out MATCHES "${expected}")
+    message(FATAL_ERROR "minimal's output lacks \"${expected}\":\n${out}")
+  endif()
+endforeach()
