@@ -164,12 +164,18 @@ TEST(ApiObstacles, SurviveASceneReload) {
   EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_OK) << x.error();
 }
 
-TEST(ApiScene, RaycastBatchReportsKinds) {
-  Ctx x;
-  x.load_cube();
+// A ball on the floor, in front of the cube, in the rays' way along +Y from x = 2.
+static dc_obstacle_desc ball_before_the_cube() {
   dc_obstacle_desc d = dc_default_obstacle_desc();
   d.centre = {2, 5, 0.5};
   d.radius = 0.25;
+  return d;
+}
+
+TEST(ApiScene, RaycastBatchReportsKinds) {
+  Ctx x;
+  x.load_cube();
+  const dc_obstacle_desc d = ball_before_the_cube();
   dc_obstacle_id id;
   ASSERT_EQ(dc_obstacle_add(x.c, &d, &id), DC_OK);
   const dc_vec3 o[3] = {{5, 1, 0.5}, {2, 1, 0.5}, {5, 1, 2}};
@@ -196,9 +202,7 @@ TEST(ApiScene, RaycastBatchReportsKinds) {
 TEST(ApiScene, RaycastNamesAReusedObstacleSlotByItsNewId) {
   Ctx x;
   x.load_cube();
-  dc_obstacle_desc d = dc_default_obstacle_desc();
-  d.centre = {2, 5, 0.5};
-  d.radius = 0.25;
+  const dc_obstacle_desc d = ball_before_the_cube();
   dc_obstacle_id first{}, second{};
   ASSERT_EQ(dc_obstacle_add(x.c, &d, &first), DC_OK);
   ASSERT_EQ(dc_obstacle_remove(x.c, first), DC_OK);
