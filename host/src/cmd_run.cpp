@@ -65,7 +65,7 @@ void write_csv(const RunDrone& d, const std::string& file) {
                   s.t, s.state.position.x, s.state.position.y, s.state.position.z, s.state.velocity.x, s.state.velocity.y,
                   s.state.velocity.z, s.state.yaw, s.gimbal_tilt, s.out.goal.x, s.out.goal.y, s.out.goal.z,
                   mode_name(s.out.mode), s.out.role == DC_ROLE_MASTER ? "master" : "slave", s.out.framing,
-                  s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.size,
+                  s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.screen_size,
                   s.framing.view_angle, s.targets_visible, s.out.command.roll, s.out.command.pitch,
                   s.out.command.vertical_speed, s.out.command.yaw_rate);
     out << line;
@@ -103,7 +103,7 @@ void write_plots(const ScenarioRun& run, std::vector<RunDrone>& drones, const st
     for (const auto& s : d.samples)
       if (s.framed) {
         pos.x.push_back(s.t); pos.y.push_back(s.framing.position);
-        size.x.push_back(s.t); size.y.push_back(s.framing.size);
+        size.x.push_back(s.t); size.y.push_back(s.framing.screen_size);
         view.x.push_back(s.t); view.y.push_back(s.framing.view_angle);
       }
     if (pos.x.empty()) continue;
@@ -208,7 +208,7 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
     for (const auto& s : d.samples) {
       if (s.framed) {
         ep.push_back(s.framing.position);
-        es.push_back(s.framing.size);
+        es.push_back(s.framing.screen_size);
         ev.push_back(s.framing.view_angle);
         ++framed;
         visible_all += s.targets_visible == s.out.framed_count;

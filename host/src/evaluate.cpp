@@ -299,8 +299,8 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
             << e.orientation_error << ',' << e.dts.alpha / kDeg << ',' << e.dts.phi << ',' << e.dts.theta << ','
             << e.to_goal.position << ',' << e.to_goal.screen_size << ',' << e.to_goal.view_angle << ',' << e.to_linear.position
             << ',' << e.to_linear.screen_size << ',' << e.to_linear.view_angle << ',' << e.actor[0].screen.x << ','
-            << e.actor[0].screen.y << ',' << e.actor[0].size << ',' << e.actor[1].screen.x << ',' << e.actor[1].screen.y
-            << ',' << e.actor[1].size << ',' << e.actor[0].on_screen << ',' << e.actor[0].unoccluded << ','
+            << e.actor[0].screen.y << ',' << e.actor[0].screen_size << ',' << e.actor[1].screen.x << ',' << e.actor[1].screen.y
+            << ',' << e.actor[1].screen_size << ',' << e.actor[0].on_screen << ',' << e.actor[0].unoccluded << ','
             << e.actor[1].on_screen << ',' << e.actor[1].unoccluded << ',' << e.both_visible << ',' << e.clearance << ','
             << e.actor_distance << '\n';
       }
@@ -338,7 +338,7 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
         for (const EvalSample& e : p.samples) {
           const dc_framing_metrics& d = against == 0 ? e.to_goal : e.to_linear;
           s.x.push_back(e.s);
-          s.y.push_back(k == 0 ? d.position : k == 1 ? d.size : d.view_angle);
+          s.y.push_back(k == 0 ? d.position : k == 1 ? d.screen_size : d.view_angle);
         }
         series.push_back(std::move(s));
       }
