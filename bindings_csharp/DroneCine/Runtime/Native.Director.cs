@@ -15,7 +15,9 @@ namespace DroneCine
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        // Index is 1-based: 0 is "none" (DC_NULL_ID). Not none does not mean live: Context.IsValid.
+        public bool IsNone { get { return Index == 0; } }
+        public static DroneId None { get { return default(DroneId); } }
         public bool Equals(DroneId o) { return Index == o.Index && Generation == o.Generation; }
         public override string ToString() { return "drone " + Index + "/" + Generation; }
     }
@@ -25,7 +27,9 @@ namespace DroneCine
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        // Index is 1-based: 0 is "none" (DC_NULL_ID). Not none does not mean live: Context.IsValid.
+        public bool IsNone { get { return Index == 0; } }
+        public static TargetId None { get { return default(TargetId); } }
         public bool Equals(TargetId o) { return Index == o.Index && Generation == o.Generation; }
         public override string ToString() { return "target " + Index + "/" + Generation; }
     }
