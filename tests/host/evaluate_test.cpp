@@ -87,14 +87,14 @@ TEST_F(Evaluate, DistancesVanishWhereTheyMustByConstruction) {
     // the start framing itself.
     const EvalSample &first = p.samples.front(), &last = p.samples.back();
     EXPECT_LT(last.to_goal.position, 1e-6);
-    EXPECT_LT(last.to_goal.size, 1e-6);
+    EXPECT_LT(last.to_goal.screen_size, 1e-6);
     EXPECT_LT(last.to_goal.view_angle, 1e-6);
     EXPECT_LT(first.to_linear.position, 1e-6);
-    EXPECT_LT(first.to_linear.size, 1e-6);
+    EXPECT_LT(first.to_linear.screen_size, 1e-6);
     EXPECT_LT(first.to_linear.view_angle, 1e-6);
     for (const EvalSample& e : p.samples) {
-      for (double v : {e.to_goal.position, e.to_goal.size, e.to_goal.view_angle, e.to_linear.position,
-                       e.to_linear.size, e.to_linear.view_angle}) {
+      for (double v : {e.to_goal.position, e.to_goal.screen_size, e.to_goal.view_angle, e.to_linear.position,
+                       e.to_linear.screen_size, e.to_linear.view_angle}) {
         EXPECT_GE(v, 0.0);
         EXPECT_LE(v, 2.0);
       }
