@@ -380,8 +380,8 @@ TEST(DirectorAsync, SynchronousPlanningIsInsideTheStepAndRepeatable) {
         EXPECT_EQ(o.replanned, 1) << "planned in the requesting step";
       }
       // The actors walk: replans come from inside dc_step too.
-      ASSERT_EQ(dc_target_set(ctx.c, s.a, {6 + 0.05 * k, 7, 1.6}, 0, {1.5, 0, 0}), DC_OK);
-      ASSERT_EQ(dc_target_set(ctx.c, s.b, {8 + 0.05 * k, 7, 1.6}, 0, {1.5, 0, 0}), DC_OK);
+      ASSERT_EQ(dc_target_set_pose(ctx.c, s.a, {6 + 0.05 * k, 7, 1.6}, 0, {1.5, 0, 0}), DC_OK);
+      ASSERT_EQ(dc_target_set_pose(ctx.c, s.b, {8 + 0.05 * k, 7, 1.6}, 0, {1.5, 0, 0}), DC_OK);
       goals.push_back(o.goal);
       fly(ctx.c, s.tracked);
     }
@@ -408,8 +408,8 @@ TEST(DirectorAsync, TakingUpAReplanKeepsTheGoalContinuous) {
   for (int k = 0; k < 300; ++k) {
     // The actors walk along x and back: the framing goal moves, the director replans.
     const double x = 1.5 * std::sin(k * kDt * 0.8);
-    ASSERT_EQ(dc_target_set(ctx.c, s.a, {6 + x, 7, 1.6}, 0, {0, 0, 0}), DC_OK);
-    ASSERT_EQ(dc_target_set(ctx.c, s.b, {8 + x, 7, 1.6}, 0, {0, 0, 0}), DC_OK);
+    ASSERT_EQ(dc_target_set_pose(ctx.c, s.a, {6 + x, 7, 1.6}, 0, {0, 0, 0}), DC_OK);
+    ASSERT_EQ(dc_target_set_pose(ctx.c, s.b, {8 + x, 7, 1.6}, 0, {0, 0, 0}), DC_OK);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
     const auto& o = output_of(ctx.c, s.drone);

@@ -356,7 +356,7 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
     if (!settings_.synchronous) tag_regions(w, id, slave);
     if (!path_still_valid(w, d)) d.needs_plan = true;
   }
-  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) request_plan(w, id, d, slave);
+  if (d.needs_plan && d.mode != Mode::Idle) request_plan(w, id, d, slave);
   d.out.plan_pending = d.pending_ticket != 0;
   follow(w, d, dt);
 }
