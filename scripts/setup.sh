@@ -4,8 +4,13 @@
 set -euo pipefail
 PKGS=(build-essential cmake ninja-build ccache pkg-config git
       libeigen3-dev libfcl-dev libembree-dev libassimp-dev coinor-libipopt-dev
-      libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libstb-dev
-      mono-mcs mono-runtime libmono-system-core4.0-cil)
+      libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
+      libcairo2-dev fonts-dejavu-core
+      mono-mcs mono-runtime libmono-system-core4.0-cil
+      # run --video encodes with ffmpeg; the report.html test opens the page in chromium.
+      # Both are optional at run time (clear message / skipped test without them) but CI
+      # installs them so those paths are tested: about 45 s and 25 s of apt-get here.
+      ffmpeg chromium)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

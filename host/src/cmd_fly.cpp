@@ -24,6 +24,7 @@
 #include "fly_director.hpp"
 #include "run_loop.hpp"
 #include "scenario.hpp"
+#include "video.hpp"
 
 namespace host {
 namespace {
@@ -35,6 +36,7 @@ struct FlyOptions {
   bool emulate = false, first_order = false;
   int count = 0;
   double duration = 5.0, rate = 50.0;
+  VideoOptions video;  // rendered after landing from what the director recorded
 };
 
 // Everything a flight holds; emulators exist only with --emulate.
@@ -229,6 +231,7 @@ int fly(const FlyOptions& o) {
   if (!o.emulate && o.tracker.empty()) throw HostError("real drones need --tracker (udp://PORT or replay:FILE)");
   if (!(o.duration > 0) || !(o.rate >= 20 && o.rate <= 500))
     throw HostError("--duration must be > 0 and --rate in [20, 500] Hz (AT commands every 30 ms or less)");
+  check_video_tools(o.video);
   const Scenario sc = load_scenario(o.scenario);
   Context ctx;
   ScenarioRun run(ctx, sc, false, /*simulate=*/false);
@@ -269,7 +272,11 @@ int fly(const FlyOptions& o) {
   std::signal(SIGINT, SIG_DFL);
   if (!seq.finished()) seq.panic("flight exceeded its time budget");
   const std::string report = (std::filesystem::path(o.out) / "fly_report.json").string();
-  std::ofstream(report) << report_json(o, f, seq, clock.now()).dump(2) << "\n";
+  nlohmann::json rj = report_json(o, f, seq, clock.now());
+  // After landing, never during the flight: rendering must not disturb the send loop.
+  if (o.video.wanted() && !run.drones().empty() && !run.drones().front().samples.empty())
+    rj["video"] = write_video(ctx, run, o.video, o.out);
+  std::ofstream(report) << rj.dump(2) << "\n";
   std::printf("  outcome    %s%s%s\n  report     %s\n", to_string(seq.phase()), seq.error().empty() ? "" : ": ",
               seq.error().c_str(), report.c_str());
   return seq.phase() == hw::FlightPhase::Done ? 0 : 1;
@@ -288,7 +295,8 @@ const Register reg{{"fly", "Fly real AR.Drone 2.0s (or loopback emulators) throu
                       app.add_option("--replay-offset", o->replay_offset, "X,Y,Z added to replayed positions (m)");
                       app.add_option("--duration", o->duration, "seconds in the Flying phase");
                       app.add_option("--rate", o->rate, "control loop rate (Hz)");
-                      app.add_option("-o,--output", o->out, "output folder (telemetry.csv, fly_report.json)");
+                      app.add_option("-o,--output", o->out, "output folder (telemetry.csv, fly_report.json, videos)");
+                      add_video_options(app, o->video);
                       return [o] { return fly(*o); };
                     }}};
 

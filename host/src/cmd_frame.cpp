@@ -2,11 +2,12 @@
 // Computes the viewpoint of a two-target composition in the Drone Toric Space (alpha from the
 // screen positions, the position from (alpha, phi, theta), the orientation from Algorithm 1),
 // renders the shot and marks the requested screen positions (green crosses) and where the
-// targets actually project (red circles), so a person can check the framing by eye.
+// targets actually project (red rings), with a legend, so a person can check the framing by eye.
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
+#include "image.hpp"
 #include "render.hpp"
 
 namespace host {
@@ -63,16 +64,27 @@ int run(const Opts& o) {
   shot.width = o.width;
   shot.height = o.height;
   Image img = render(ctx, shot);
-  const Rgb green{40, 200, 60}, red{230, 40, 40};
-  for (int i = 0; i < 2; ++i) {
-    const dc_vec2 px = screen_to_pixel(shot, want[i].x, want[i].y);
-    img.cross(px.x, px.y, 12, green, 2.5);
-    if (auto at = project(shot, tg[i])) img.circle(at->x, at->y, 9, red, 2.0);
+  {
+    Pen pen(img.surface());
+    const Rgb green{40, 200, 60}, red{230, 40, 40};
+    const double u = std::max(10.0, o.height / 30.0);
+    for (int i = 0; i < 2; ++i) {
+      const dc_vec2 px = screen_to_pixel(shot, want[i].x, want[i].y);
+      pen.symbol(Symbol::Cross, px.x, px.y, 2 * u, {green, 2.5, 1, {}});
+      if (auto at = project(shot, tg[i])) {
+        pen.symbol(Symbol::Ring, at->x, at->y, 1.8 * u, {red, 2, 1, {}});
+        pen.text(at->x, at->y - u, i == 0 ? "A" : "B", {u, {255, 255, 255}, true, Anchor::Bottom, 0.5, {}});
+      }
+    }
+    char line[160];
+    std::snprintf(line, sizeof line, "alpha %.2f°  phi %.2f  theta %.2f  screen error %.1e", alpha * 180 / M_PI, o.phi,
+                  theta, res.mean_screen_error);
+    pen.text(u / 2, u / 2, line, {u, {255, 255, 255}, true, Anchor::TopLeft, 0.55, {}});
+    pen.legend(u / 2, o.height - u / 2,
+               {{Symbol::Cross, {green, 2.5, 1, {}}, "requested screen position (--screen)"},
+                {Symbol::Ring, {red, 2, 1, {}}, "where the target projects"}},
+               Anchor::BottomLeft, 0.8 * u, true);
   }
-  char line[160];
-  std::snprintf(line, sizeof line, "ALPHA %.2f DEG  PHI %.2f  THETA %.2f  ERR %.1E", alpha * 180 / M_PI, o.phi, theta,
-                res.mean_screen_error);
-  img.text(8, 8, line, {255, 255, 255}, 2);
   img.save_png(o.out);
   std::printf("alpha %.6f rad, (phi, theta) = (%.3f, %.3f)\n", alpha, o.phi, theta);
   std::printf("camera at (%.4f, %.4f, %.4f), yaw %.6f rad, tilt %.6f rad, roll 0\n", eye.x, eye.y, eye.z, res.yaw, res.tilt);

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render.hpp"
+#include "shot.hpp"
 
 namespace host {
 namespace {
@@ -175,11 +176,6 @@ std::string pose_text(const dc_manipulation_pose& p) {
   return fmt("(%.3f, %.3f, %.3f) yaw %.2f tilt %.2f deg", p.position.x, p.position.y, p.position.z, p.yaw / kDeg, p.tilt / kDeg);
 }
 
-std::string upper(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), ::toupper);
-  return s;
-}
-
 struct Opts {
   std::string scene, targets, from, dts, ops, sequence, out = "manipulate_out";
   double fov = 80, tilt_min = -60, tilt_max = 30, safety = 1.0, radius = 0.3;
@@ -197,16 +193,20 @@ Image shot(const Context& ctx, const Opts& o, const dc_manipulation_pose& p, con
   cam.width = o.width;
   cam.height = o.height;
   Image img = render(ctx, cam);
-  const Rgb colours[2] = {{220, 30, 30}, {30, 60, 220}};
+  Pen pen(img.surface());
+  const double u = std::max(10.0, o.height / 30.0);
   for (size_t i = 0; i < targets.size(); ++i) {
     const auto px = project(cam, targets[i]);
     if (!px) continue;
-    img.circle(px->x, px->y, 12, colours[i], 2.5);
-    img.cross(px->x, px->y, 5, colours[i]);
-    img.text(static_cast<int>(px->x) + 15, static_cast<int>(px->y) - 20, i == 0 ? "A" : "B", colours[i], 2);
+    const Rgb c = actor_colour(static_cast<int>(i));
+    pen.symbol(Symbol::Ring, px->x, px->y, 2 * u, {c, 2.5, 1, {}});
+    pen.text(px->x + u, px->y - u, i == 0 ? "A" : "B", {u, {255, 255, 255}, true, Anchor::BottomLeft, 0.6, c});
   }
-  img.text(8, 8, upper(caption), {0, 0, 0}, 1);
-  img.text(8, o.height - 16, upper(pose_text(p)), {0, 0, 0}, 1);
+  pen.text(u / 2, u / 2, caption, {u, {255, 255, 255}, true, Anchor::TopLeft, 0.55, {}});
+  pen.text(u / 2, o.height - u / 2, pose_text(p), {0.8 * u, {255, 255, 255}, false, Anchor::BottomLeft, 0.55, {}});
+  if (!targets.empty())
+    pen.legend(o.width - u / 2, u / 2, {{Symbol::Ring, {{200, 200, 200}, 2.5, 1, {}}, "target (where it projects)"}},
+               Anchor::TopRight, 0.75 * u, true);
   return img;
 }
 

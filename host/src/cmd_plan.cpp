@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "roadmap_host.hpp"
+#include "shot.hpp"
+#include "topview.hpp"
 
 namespace host {
 namespace {
@@ -57,11 +59,30 @@ int run(const PlanOptions& o) {
   }
   print_result(r);
   if (!o.svg.empty()) {
-    Svg svg = roadmap_top_view(ctx, false);
-    if (!sketch.empty()) svg.polyline(xy_of(sketch.data(), static_cast<int32_t>(sketch.size())), "stroke='red' stroke-width='2'");
-    svg.polyline(xy_of(r.points, r.point_count), "stroke='green' stroke-width='3'");
-    for (int32_t i = 0; i < r.point_count; ++i) svg.circle(r.points[i].x, r.points[i].y, 0.08, "fill='darkgreen'");
-    svg.save(o.svg);
+    TopView view(ctx, o.svg, std::string(sketch.empty() ? "Framing plan (" + o.metric + ")" : std::string("Sketch plan")) + ": " +
+                                 dc_plan_status_name(r.status));
+    const std::vector<dc_vec3> path(r.points, r.points + r.point_count);
+    const Rgb plan{20, 130, 60}, ask{200, 40, 40};
+    if (!sketch.empty()) {
+      view.path(sketch, {ask, 2, 1, {6, 4}});
+      view.legend(Symbol::Line, {ask, 2, 1, {6, 4}}, "sketch (as drawn)");
+    } else {
+      for (const auto& [name, p] : {std::pair{"A", parse_vec3(o.target_a, "--target-a")}, std::pair{"B", parse_vec3(o.target_b, "--target-b")}}) {
+        view.mark(Symbol::Disc, p, {actor_colour(name[0] == 'A' ? 0 : 1), 1, 1, {}}, 16);
+        view.label(p, name, actor_colour(name[0] == 'A' ? 0 : 1));
+      }
+      view.legend(Symbol::Disc, {{90, 90, 90}, 1, 1, {}}, "target");
+    }
+    view.path(path, {plan, 3, 1, {}});
+    for (const auto& p : path) view.mark(Symbol::Disc, p, {plan, 1, 1, {}}, 7);
+    view.legend(Symbol::Line, {plan, 3, 1, {}}, "planned path (portal centres)");
+    if (!path.empty()) {
+      view.mark(Symbol::Square, path.front(), {{20, 20, 20}, 1, 1, {}}, 14);
+      view.mark(Symbol::Diamond, path.back(), {{20, 20, 20}, 2, 1, {}}, 14);
+      view.legend(Symbol::Square, {{20, 20, 20}, 1, 1, {}}, "start");
+      view.legend(Symbol::Diamond, {{20, 20, 20}, 2, 1, {}}, "goal");
+    }
+    view.finish();
     std::printf("top view    %s\n", o.svg.c_str());
   }
   return r.status == DC_PLAN_EXACT || r.status == DC_PLAN_APPROXIMATE ? 0 : 2;

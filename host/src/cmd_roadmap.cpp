@@ -1,8 +1,10 @@
 // dronecine-host roadmap SCENE: build (or load from cache) the sphere roadmap, print its
-// statistics and write a top-view SVG of the spheres and the graph.
+// statistics and write a top-view SVG of its free-space coverage and graph (one raster
+// underlay, so the file stays small however many spheres there are).
 #include <cstdio>
 
 #include "roadmap_host.hpp"
+#include "topview.hpp"
 
 namespace host {
 namespace {
@@ -26,7 +28,8 @@ const Register reg{{"roadmap", "Build or load the visibility-aware sphere roadma
                         std::printf("mean visibility  %.3f\n", st.mean_visibility);
                         std::printf("build/load time  %.2f s (cache outcome %d)\n", st.build_seconds, st.cache_outcome);
                         if (!svg->empty()) {
-                          roadmap_top_view(ctx, true).save(*svg);
+                          TopView view(ctx, *svg, "Roadmap of " + o->scene, {true, true});
+                          view.finish();
                           std::printf("top view         %s\n", svg->c_str());
                         }
                         return 0;

@@ -1,7 +1,8 @@
-// dronecine-host run SCENARIO.json -o OUTDIR: the main job. Simulates the scenario through
-// the director (dc_step) and writes report.json, one trajectory CSV per drone, a top view,
-// framing-error plots, shots from every drone's camera and, with several drones, contact
-// sheets of all views side by side.
+// dronecine-host run SCENARIO.json -o OUTDIR [--video] [--frames DIR]: the main job.
+// Simulates the scenario through the director (dc_step) and writes report.json and
+// report.html, one trajectory CSV per drone, a top view, framing-error plots, shots from every
+// drone's camera and, with several drones, contact sheets of all views side by side; with
+// --video an MP4 of every drone's camera (video.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,7 +12,11 @@
 
 #include "roadmap_host.hpp"
 #include "run_loop.hpp"
-#include "svg.hpp"
+#include "plot.hpp"
+#include "report_html.hpp"
+#include "shot.hpp"
+#include "topview.hpp"
+#include "video.hpp"
 
 namespace host {
 namespace {
@@ -34,26 +39,6 @@ Stat stat_of(std::vector<double> v) {
 }
 nlohmann::json json_of(const Stat& s) { return {{"mean", s.mean}, {"median", s.median}, {"max", s.max}, {"samples", s.n}}; }
 
-const char* mode_name(int m) {
-  switch (m) {
-    case DC_MODE_FRAMING: return "framing";
-    case DC_MODE_SKETCH: return "sketch";
-    case DC_MODE_MANUAL: return "manual";
-    default: return "idle";
-  }
-}
-
-std::string framing_name(const Context& ctx, int index) {
-  if (index < 0) return "";
-  dc_framing_info info{};
-  info.size = sizeof info;
-  if (dc_framing_library_get(ctx.get(), index, &info) != DC_OK) {
-    dc_last_error(ctx.get());
-    return "";
-  }
-  return info.name;
-}
-
 void write_csv(const RunDrone& d, const std::string& file) {
   std::ofstream out(file);
   if (!out) throw HostError("cannot write " + file);
@@ -74,33 +59,63 @@ void write_csv(const RunDrone& d, const std::string& file) {
 }
 
 void write_topview(const Context& ctx, ScenarioRun& run, const std::string& file) {
-  Svg svg = roadmap_top_view(ctx, false);
-  for (const auto& t : run.targets()) {
-    svg.polyline(xy_of(t.path.data(), static_cast<int32_t>(t.path.size())), "stroke='#2a9d4b' stroke-width='3'");
-    if (!t.path.empty()) svg.text(t.path.front().x, t.path.front().y, t.name, "font-size='14' fill='#2a9d4b'");
+  TopView view(ctx, file, "Top view of the run");
+  view.subtitle(run.doc().value("name", std::string()));
+  for (size_t k = 0; k < run.targets().size(); ++k) {
+    const auto& t = run.targets()[k];
+    const Rgb c = actor_colour(static_cast<int>(k));
+    view.path(t.path, {c, 3, 0.8, {}});
+    if (t.path.empty()) continue;
+    view.mark(Symbol::Ring, t.path.front(), {c, 2, 1, {}}, 12);
+    view.mark(Symbol::Disc, t.path.back(), {c, 2, 1, {}}, 16);
+    view.label(t.path.back(), t.name, c);
   }
-  for (const auto& d : run.drones()) {
-    for (const auto& p : d.paths)
-      svg.polyline(xy_of(p.data(), static_cast<int32_t>(p.size())), "stroke='#3060d0' stroke-width='1.5' stroke-dasharray='4,3'");
-    for (const auto& c : d.curves)
-      svg.polyline(xy_of(c.data(), static_cast<int32_t>(c.size())), "stroke='#f08020' stroke-width='2'");
+  view.legend(Symbol::Line, {{90, 90, 90}, 3, 0.8, {}}, "actor walking (colour per actor)");
+  if (run.obstacle_count() > 0) {
+    const Stroke moving{{150, 80, 20}, 6, 0.35, {}};
+    std::vector<std::vector<dc_vec3>> tracks(static_cast<size_t>(run.obstacle_count()));
+    for (double t = 0; t <= run.time() + 1e-9; t += 0.25)
+      for (size_t k = 0; k < tracks.size(); ++k) tracks[k].push_back(run.obstacles_at(t)[k].centre);
+    for (const auto& tr : tracks) {
+      view.path(tr, moving);
+      view.mark(Symbol::Disc, tr.back(), {{150, 80, 20}, 1, 1, {}}, 12);
+    }
+    view.legend(Symbol::Line, moving, "dynamic obstacle's track (dot: at the end)");
+  }
+  view.legend(Symbol::Ring, {{90, 90, 90}, 2, 1, {}}, "actor start");
+  view.legend(Symbol::Disc, {{90, 90, 90}, 2, 1, {}}, "actor at the end");
+  for (size_t k = 0; k < run.drones().size(); ++k) {
+    const auto& d = run.drones()[k];
+    const Rgb c = drone_colour(static_cast<int>(k)), pale = lighter(c, 0.55);
+    for (const auto& p : d.paths) view.path(p, {pale, 1.2, 1, {4, 3}});
+    for (const auto& cv : d.curves) view.path(cv, {pale, 2, 1, {}});
     std::vector<dc_vec3> flown;
     for (const auto& s : d.samples) flown.push_back(s.state.position);
-    svg.polyline(xy_of(flown.data(), static_cast<int32_t>(flown.size())), "stroke='#111' stroke-width='1.5'");
-    if (!flown.empty()) {
-      svg.circle(flown.front().x, flown.front().y, 0.2, "fill='#111'");
-      svg.text(flown.front().x + 0.3, flown.front().y + 0.3, d.name, "font-size='13'");
-    }
+    view.path(flown, {c, 2.5, 1, {}});
+    if (flown.empty()) continue;
+    view.mark(Symbol::Square, flown.front(), {c, 1, 1, {}}, 14);
+    for (size_t i = 0; i < d.samples.size(); ++i)  // each request's viewpoint, where it changes
+      if (d.samples[i].out.mode != DC_MODE_IDLE &&
+          (i == 0 || std::hypot(d.samples[i].out.viewpoint.x - d.samples[i - 1].out.viewpoint.x,
+                                d.samples[i].out.viewpoint.y - d.samples[i - 1].out.viewpoint.y) > 0.3))
+        view.mark(Symbol::Diamond, d.samples[i].out.viewpoint, {c, 2, 1, {}}, 13);
+    view.mark(Symbol::Triangle, flown.back(), {c, 1, 1, {}}, 14);
+    view.label(flown.front(), d.name, c);
+    view.legend(Symbol::Line, {c, 2.5, 1, {}}, d.name + ": flown");
+    view.legend(Symbol::Line, {pale, 2, 1, {}}, d.name + ": smoothed plans (replans)");
+    view.legend(Symbol::Line, {pale, 1.2, 1, {4, 3}}, d.name + ": roadmap paths");
   }
-  svg.text(run.drones().empty() ? 0 : 0, 0,
-           "dashed blue: roadmap paths; orange: smoothed C4 trajectories; black: flown; green: actors",
-           "font-size='12' fill='#333'");
-  svg.save(file);
+  view.legend(Symbol::Square, {{60, 60, 60}, 1, 1, {}}, "drone start");
+  view.legend(Symbol::Diamond, {{60, 60, 60}, 2, 1, {}}, "requested viewpoint (goal)");
+  view.legend(Symbol::Triangle, {{60, 60, 60}, 1, 1, {}}, "drone at the end");
+  view.finish();
 }
 
-void write_plots(const ScenarioRun& run, std::vector<RunDrone>& drones, const std::string& dir) {
-  for (const auto& d : drones) {
-    Series pos{"screen position", "#d04040", {}, {}}, size{"size", "#3060d0", {}, {}}, view{"view angle", "#2a9d4b", {}, {}};
+void write_plots(std::vector<RunDrone>& drones, const std::string& dir) {
+  for (size_t k = 0; k < drones.size(); ++k) {
+    const auto& d = drones[k];
+    Series pos{"screen position", {210, 60, 60}, {}, {}}, size{"size", {50, 90, 200}, {}, {}},
+        view{"view angle", {40, 150, 70}, {}, {}};
     for (const auto& s : d.samples)
       if (s.framed) {
         pos.x.push_back(s.t); pos.y.push_back(s.framing.position);
@@ -109,60 +124,52 @@ void write_plots(const ScenarioRun& run, std::vector<RunDrone>& drones, const st
       }
     if (pos.x.empty()) continue;
     write_line_plot((fs::path(dir) / (d.name + "_framing_error.svg")).string(),
-                    "Framing error of " + d.name + " (0: as requested, 2: opposite)", "time (s)", "distance",
+                    {"Framing error of " + d.name + " against its request", "time (s)",
+                     "distance (0: as requested, 2: opposite)"},
                     {pos, size, view});
   }
-  (void)run;
 }
 
-void mark_framing(Image& img, const ShotCamera& cam, const dc_drone_output& out) {
-  for (int k = 0; k < out.framed_count; ++k) {
-    const dc_vec2 px = screen_to_pixel(cam, out.framed_screen[k].x, out.framed_screen[k].y);
-    img.cross(px.x, px.y, 9, {255, 235, 60}, 2);
+std::vector<ShotActor> actors_at(ScenarioRun& run, double t, std::vector<dc_target_id>* ids) {
+  std::vector<ShotActor> out;
+  for (size_t k = 0; k < run.targets().size(); ++k) {
+    const auto& tg = run.targets()[k];
+    const auto p = tg.track.position(t);
+    out.push_back({tg.name, {p.x(), p.y(), p.z()}, actor_colour(static_cast<int>(k))});
+    if (ids) ids->push_back(tg.id);
   }
-  // Rule-of-thirds guides, faint.
-  for (int i = 1; i < 3; ++i) {
-    for (int y = 0; y < img.height(); y += 4) img.blend(img.width() * i / 3, y, {255, 255, 255}, 0.35);
-    for (int x = 0; x < img.width(); x += 4) img.blend(x, img.height() * i / 3, {255, 255, 255}, 0.35);
-  }
+  return out;
 }
 
 nlohmann::json take_shots(const Context& ctx, ScenarioRun& run, const ShotRequest& shot, const std::string& dir, int w, int h) {
   nlohmann::json files = nlohmann::json::array();
   std::vector<Image> views;
   auto& drones = run.drones();
+  const auto framings = framing_names(ctx);
+  std::vector<dc_target_id> ids;
+  const auto actors = actors_at(run, run.time(), &ids);
   for (size_t i = 0; i < drones.size(); ++i) {
     const ShotCamera cam = run.camera_of(static_cast<int>(i), w, h);
     Image img = render(ctx, cam, run.props_for(static_cast<int>(i)));
-    const dc_drone_output& out = drones[i].samples.back().out;
-    mark_framing(img, cam, out);
-    std::string label = drones[i].name + (out.role == DC_ROLE_MASTER ? " (MASTER)" : "");
-    const std::string fname = framing_name(ctx, out.framing);
-    if (!fname.empty()) label += " " + fname;
-    img.text(8, 8, label, {255, 255, 255}, 2);
-    char t[32];
-    std::snprintf(t, sizeof t, "T=%.1fS", run.time());
-    img.text(8, h - 24, t, {255, 255, 255}, 2);
+    ShotOverlay o = overlay_of(drones[i].name, drones[i].samples.back().out, framings, actors, ids);
+    o.time = timecode(run.time(), 1 / run.dt());
+    draw_overlay(img, cam, o);
     const std::string file = (fs::path(dir) / (shot.name + "_" + drones[i].name + ".png")).string();
     img.save_png(file);
     files.push_back(file);
     views.push_back(std::move(img));
   }
   if (views.size() > 1) {
-    // The editing room: every drone's view side by side, two columns.
-    const int cols = 2, rows = static_cast<int>((views.size() + 1) / 2), pad = 6;
-    Image sheet(cols * w + (cols + 1) * pad, rows * h + (rows + 1) * pad, {25, 25, 25});
-    for (size_t k = 0; k < views.size(); ++k)
-      sheet.paste(views[k], pad + static_cast<int>(k % cols) * (w + pad), pad + static_cast<int>(k / cols) * (h + pad));
     const std::string file = (fs::path(dir) / (shot.name + "_contact_sheet.png")).string();
-    sheet.save_png(file);
+    contact_sheet(views).save_png(file);
     files.push_back(file);
   }
   return files;
 }
 
-int run(const std::string& scenario_path, const std::string& out_dir, bool quiet) {
+int run(const std::string& scenario_path, const std::string& out_dir, bool quiet, VideoOptions video) {
   const auto t0 = std::chrono::steady_clock::now();
+  check_video_tools(video);  // before the simulation, not after it
   const Scenario sc = load_scenario(scenario_path);
   fs::create_directories(out_dir);
   Context ctx;
@@ -243,13 +250,19 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   report["drones"] = drones;
   report["shots"] = shots;
   write_topview(ctx, run, (fs::path(out_dir) / "topview.svg").string());
-  write_plots(run, run.drones(), out_dir);
+  write_plots(run.drones(), out_dir);
+  if (video.wanted()) {
+    video.quiet = video.quiet || quiet;
+    report["video"] = write_video(ctx, run, video, out_dir);
+  }
   report["total_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const std::string report_file = (fs::path(out_dir) / "report.json").string();
   std::ofstream(report_file) << report.dump(2) << "\n";
+  write_report_html(report, out_dir);
   std::printf("  simulated  %.1f s in %d ticks (%.0f ms), %zu shot times, coordination: %d assignments, %d repairs\n",
               run.time(), ticks, sim_ms, shots.size(), cs.assignments, cs.repairs);
-  std::printf("  wrote      %s, topview.svg, *_trajectory.csv, *_framing_error.svg, shots\n", report_file.c_str());
+  std::printf("  wrote      %s, report.html, topview.svg, *_trajectory.csv, *_framing_error.svg, shots%s\n",
+              report_file.c_str(), report.contains("video") ? ", videos" : "");
   return 0;
 }
 
@@ -258,10 +271,12 @@ const Register reg{{"run", "Run a scenario through the director and the simulato
                       auto path = std::make_shared<std::string>();
                       auto out = std::make_shared<std::string>("out");
                       auto quiet = std::make_shared<bool>(false);
+                      auto video = std::make_shared<VideoOptions>();
                       app.add_option("scenario", *path, "scenario JSON file")->required();
                       app.add_option("-o,--output", *out, "output folder");
                       app.add_flag("--quiet", *quiet, "no progress output");
-                      return [path, out, quiet] { return run(*path, *out, *quiet); };
+                      add_video_options(app, *video);
+                      return [path, out, quiet, video] { return run(*path, *out, *quiet, *video); };
                     }}};
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "draw.hpp"
 #include "sim/quadrotor.hpp"
 
 namespace host {
@@ -120,32 +121,54 @@ void write_svg(const std::string& path, const KeyPoints& k, const std::vector<dc
     x0 = std::min(x0, p.centre.x - p.radius), x1 = std::max(x1, p.centre.x + p.radius);
     y0 = std::min(y0, p.centre.y - p.radius), y1 = std::max(y1, p.centre.y + p.radius);
   }
-  const double margin = 0.5, scale = 800 / std::max({x1 - x0 + 2 * margin, y1 - y0 + 2 * margin, 1e-6});
-  const auto X = [&](double x) { return (x - x0 + margin) * scale; };
-  const auto Y = [&](double y) { return (y1 - y + margin) * scale; };
-  std::ofstream out(path);
-  if (!out) throw HostError("cannot write '" + path + "'");
-  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << X(x1) + margin * scale << "' height='" << Y(y0) + margin * scale
-      << "'>\n<rect width='100%' height='100%' fill='white'/>\n";
+  x0 -= 0.5, y0 -= 0.5, x1 += 0.5, y1 += 0.5;
+  const double scale = 700 / std::max({x1 - x0, y1 - y0, 1e-6}), left = 60, top = 40;
+  const double w = (x1 - x0) * scale, h = (y1 - y0) * scale;
+  const auto X = [&](double x) { return left + (x - x0) * scale; };
+  const auto Y = [&](double y) { return top + (y1 - y) * scale; };
+  VectorFile file(path, left + w + 280, top + h + 60);
+  Pen& pen = file.pen();
+  pen.text(left, 10, "Smoothed trajectory (top view)", {15, {0, 0, 0}, true, Anchor::TopLeft, 0, {}});
+  const Stroke axis{{40, 40, 40}, 1.2, 1, {}}, portal{{150, 150, 150}, 3, 1, {}};
+  const TextStyle tick{11, {50, 50, 50}, false, Anchor::Top, 0, {}};
+  for (double v : nice_ticks(x0, x1, 8)) {
+    pen.line(X(v), top + h, X(v), top + h + 5, axis);
+    pen.text(X(v), top + h + 7, tick_label(v, nice_step(x1 - x0, 8)), tick);
+  }
+  TextStyle yt = tick;
+  yt.anchor = Anchor::Right;
+  for (double v : nice_ticks(y0, y1, 8)) {
+    pen.line(left - 5, Y(v), left, Y(v), axis);
+    pen.text(left - 8, Y(v), tick_label(v, nice_step(y1 - y0, 8)), yt);
+  }
+  pen.frame(left, top, w, h, axis);
+  pen.text(left + w / 2, top + h + 24, "x (m)", {12, {20, 20, 20}, false, Anchor::Top, 0, {}});
+  pen.text(left - 8, top - 6, "y (m)", {12, {20, 20, 20}, false, Anchor::BottomRight, 0, {}});
   for (size_t i = 0; i < k.portals.size(); ++i) {
     const auto& p = k.portals[i];
     const double nx = p.normal.x, ny = p.normal.y, nn = std::hypot(nx, ny);
     if (k.has_portals && p.radius > 0 && nn > 0 && i > 0 && i + 1 < k.portals.size()) {
       const double dx = -ny / nn * p.radius, dy = nx / nn * p.radius;
-      out << "<line x1='" << X(p.centre.x - dx) << "' y1='" << Y(p.centre.y - dy) << "' x2='" << X(p.centre.x + dx)
-          << "' y2='" << Y(p.centre.y + dy) << "' stroke='#999' stroke-width='3'/>\n";
+      pen.line(X(p.centre.x - dx), Y(p.centre.y - dy), X(p.centre.x + dx), Y(p.centre.y + dy), portal);
     }
-    out << "<circle cx='" << X(k.points[i].x) << "' cy='" << Y(k.points[i].y) << "' r='3' fill='#999'/>\n";
+    pen.disc(X(k.points[i].x), Y(k.points[i].y), 3, {150, 150, 150});
   }
+  const auto speed_colour = [&](double f) { return Rgb{static_cast<uint8_t>(255 * f), 40, static_cast<uint8_t>(255 * (1 - f))}; };
   for (size_t i = 1; i < samples.size(); ++i) {
     const auto &a = samples[i - 1].position, &b = samples[i].position;
     const auto& v = samples[i].velocity;
-    const double f = std::min(1.0, std::hypot(v.x, v.y, v.z) / max_speed);
-    out << "<line x1='" << X(a.x) << "' y1='" << Y(a.y) << "' x2='" << X(b.x) << "' y2='" << Y(b.y) << "' stroke='rgb("
-        << static_cast<int>(255 * f) << ",40," << static_cast<int>(255 * (1 - f)) << ")' stroke-width='2'/>\n";
+    pen.line(X(a.x), Y(a.y), X(b.x), Y(b.y), {speed_colour(std::min(1.0, std::hypot(v.x, v.y, v.z) / max_speed)), 2, 1, {}});
   }
-  for (const auto& p : optimised) out << "<circle cx='" << X(p.x) << "' cy='" << Y(p.y) << "' r='4' fill='#06c'/>\n";
-  out << "</svg>\n";
+  for (const auto& p : optimised) pen.disc(X(p.x), Y(p.y), 4, {0, 102, 204});
+  pen.legend(left + w + 14, top,
+             {{Symbol::Disc, {{150, 150, 150}, 1, 1, {}}, "input point"},
+              {Symbol::Line, portal, "portal (the curve passes through it)"},
+              {Symbol::Disc, {{0, 102, 204}, 1, 1, {}}, "optimised key point"},
+              {Symbol::Line, {speed_colour(0), 2, 1, {}}, "curve, at rest"},
+              {Symbol::Line, {speed_colour(0.5), 2, 1, {}}, "curve, half the speed limit"},
+              {Symbol::Line, {speed_colour(1), 2, 1, {}}, "curve, at the speed limit"}},
+             Anchor::TopLeft);
+  file.finish();
 }
 
 std::vector<dc_trajectory_sample> sample(const Context& ctx, dc_trajectory_id id, double duration) {

@@ -8,7 +8,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "image.hpp"
+#include "plot.hpp"
 #include "render.hpp"
+#include "shot.hpp"
+#include "topview.hpp"
+#include "video.hpp"
 
 namespace host {
 namespace {
@@ -326,15 +331,18 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
   const char* names[3] = {"position", "size", "view_angle"};
   const char* titles[3] = {"Screen position distance along the path", "Size distance along the path",
                            "View angle distance along the path"};
-  const char* colours[2][2] = {{"#1f4fbf", "#d62728"}, {"#8fb4ff", "#ffa07a"}};
+  // [against][metric]: solid full colours against the goal, dashed against the interpolation.
+  const Rgb colours[2] = {{31, 79, 191}, {214, 39, 40}};
+  const char* against_name[2] = {"to the goal framing", "to the start-goal interpolation"};
   for (int k = 0; k < 3; ++k) {
     std::vector<Series> series;
     for (int against = 0; against < 2; ++against)
       for (int m = 0; m < 2; ++m) {
         const EvalPath& p = r.paths[m];
         Series s;
-        s.name = std::string(m == 0 ? "tau" : "Euclid") + (against == 0 ? " vs goal" : " vs linear");
-        s.colour = colours[against][m];
+        s.name = std::string(m == 0 ? "tau-space " : "Euclidean ") + against_name[against];
+        s.colour = against == 0 ? colours[m] : lighter(colours[m], 0.35);
+        if (against == 1) s.dash = {6, 4};
         for (const EvalSample& e : p.samples) {
           const dc_framing_metrics& d = against == 0 ? e.to_goal : e.to_linear;
           s.x.push_back(e.s);
@@ -342,75 +350,82 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
         }
         series.push_back(std::move(s));
       }
-    write_line_plot(file(std::string("distance_") + names[k] + ".svg"), titles[k], "fraction of the path length",
-                    "distance (0..2)", series);
+    write_line_plot(file(std::string("distance_") + names[k] + ".svg"),
+                    {titles[k], "fraction of the path length", "distance (0: the same, 2: opposite)"}, series);
   }
   {  // Visibility: how many actors are on screen and unoccluded.
     std::vector<Series> series;
     for (int m = 0; m < 2; ++m) {
       Series s;
-      s.name = m == 0 ? "tau" : "Euclid";
-      s.colour = colours[0][m];
+      s.name = m == 0 ? "tau-space" : "Euclidean";
+      s.colour = colours[m];
       for (const EvalSample& e : r.paths[m].samples) {
         s.x.push_back(e.s);
         s.y.push_back(e.visible[0] + e.visible[1] + (m == 0 ? 0.03 : -0.03));  // offset so both lines show
       }
       series.push_back(std::move(s));
     }
-    write_line_plot(file("visibility.svg"), "Actors visible (on screen and unoccluded)", "fraction of the path length",
-                    "actors visible", series);
+    PlotAxes axes{"Actors visible (on screen and unoccluded)", "fraction of the path length", "actors visible", 0, 2};
+    write_line_plot(file("visibility.svg"), axes, series);
   }
 
-  {  // Top view: roadmap spheres, actors with their safety circles, both plans and curves.
-    Svg svg = roadmap_top_view(ctx, false);
+  {  // Top view: roadmap coverage, actors with their safety circles, both plans and curves.
+    TopView view(ctx, file("top_view.svg"), "Evaluation: tau-space and Euclidean paths from start to goal");
     for (int i = 0; i < 2; ++i) {
       const dc_vec3& a = r.actors[i];
-      svg.circle(a.x, a.y, o.safety_distance, "fill='none' stroke='#666' stroke-dasharray='4,3'");
-      svg.circle(a.x, a.y, 0.2, i == 0 ? "fill='#3c5ac8'" : "fill='#c83c3c'");
-      svg.line(a.x, a.y, a.x - 0.45 * std::sin(r.actor_yaw[i]), a.y + 0.45 * std::cos(r.actor_yaw[i]),
-               "stroke='black' stroke-width='2'");
-      svg.text(a.x + 0.25, a.y + 0.25, i == 0 ? "A" : "B", "font-size='16' font-weight='bold'");
+      const Rgb c = actor_colour(i);
+      view.ring(a, o.safety_distance, {{90, 90, 90}, 1, 1, {4, 3}});
+      view.mark(Symbol::Disc, a, {c, 1, 1, {}}, 16);
+      view.pen().line(view.px(a.x), view.py(a.y), view.px(a.x - 0.45 * std::sin(r.actor_yaw[i])),
+                      view.py(a.y + 0.45 * std::cos(r.actor_yaw[i])), {{0, 0, 0}, 2, 1, {}});
+      view.label(a, i == 0 ? "A" : "B", c);
     }
+    view.legend(Symbol::Disc, {{90, 90, 90}, 1, 1, {}}, "actor (tick: facing)");
+    view.legend(Symbol::Ring, {{90, 90, 90}, 1, 1, {4, 3}}, "safety distance d_S");
     for (int m = 0; m < 2; ++m) {
       const EvalPath& p = r.paths[m];
       if (!p.found()) continue;
-      svg.polyline(xy_of(p.plan_points.data(), static_cast<int32_t>(p.plan_points.size())),
-                   std::string("stroke='") + colours[1][m] + "' stroke-width='1.5' stroke-dasharray='5,4'");
-      std::vector<dc_vec3> curve;
-      for (const EvalSample& e : p.samples) curve.push_back(e.position);
-      svg.polyline(xy_of(curve.data(), static_cast<int32_t>(curve.size())),
-                   std::string("stroke='") + colours[0][m] + "' stroke-width='3'");
+      const Stroke plan{lighter(colours[m], 0.4), 1.5, 1, {5, 4}}, curve{colours[m], 3, 1, {}};
+      view.path(p.plan_points, plan);
+      std::vector<dc_vec3> pts;
+      for (const EvalSample& e : p.samples) pts.push_back(e.position);
+      view.path(pts, curve);
       for (const EvalSample& e : p.samples)
-        if (!e.both_visible) svg.circle(e.position.x, e.position.y, 0.06, "fill='black'");
+        if (!e.both_visible) view.mark(Symbol::Disc, e.position, {{0, 0, 0}, 1, 1, {}}, 6);
+      view.legend(Symbol::Line, curve, p.name + ": smoothed path");
+      view.legend(Symbol::Line, plan, p.name + ": roadmap plan");
     }
-    svg.circle(r.start.position.x, r.start.position.y, 0.15, "fill='#2ca02c'");
-    svg.text(r.start.position.x + 0.2, r.start.position.y - 0.1, "start", "font-size='14'");
-    svg.circle(r.goal.position.x, r.goal.position.y, 0.15, "fill='#9467bd'");
-    svg.text(r.goal.position.x + 0.2, r.goal.position.y - 0.1, "goal", "font-size='14'");
-    dc_scene_info info{};
-    info.size = sizeof info;
-    ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
-    const double lx = info.bounds_min.x + 0.3, ly = info.bounds_max.y - 0.4;
-    svg.text(lx, ly, "tau-space (blue) vs Euclidean (red); dashed: roadmap plans; black dots: an actor not visible",
-             "font-size='13'");
-    svg.save(file("top_view.svg"));
+    view.legend(Symbol::Disc, {{0, 0, 0}, 1, 1, {}}, "an actor not visible there");
+    view.mark(Symbol::Square, r.start.position, {{30, 30, 30}, 1, 1, {}}, 14);
+    view.label(r.start.position, "start", {30, 30, 30}, Anchor::BottomRight);
+    view.mark(Symbol::Diamond, r.goal.position, {{30, 30, 30}, 2.5, 1, {}}, 16);
+    view.label(r.goal.position, "goal", {30, 30, 30}, Anchor::BottomRight);
+    view.legend(Symbol::Square, {{30, 30, 30}, 1, 1, {}}, "start viewpoint");
+    view.legend(Symbol::Diamond, {{30, 30, 30}, 2.5, 1, {}}, "goal viewpoint");
+    view.finish();
   }
 
-  {  // Shots along each path: props for the actors, wanted screen positions (green crosses)
-     // and where the actors project (red circles).
-    const int w = 480, h = static_cast<int>(std::lround(480 / o.aspect)), cols = 5, pad = 6;
+  {  // Shots along each path. The crosses are the goal framing's screen positions, which the
+     // caption's distances measure against (Algorithm 1 at the goal may miss --screen by the
+     // goal error, so --screen itself would not match a caption of 0 at the goal).
+    const int w = 480, h = static_cast<int>(std::lround(480 / o.aspect)), cols = 5;
     std::vector<Prop> props(2);
+    std::vector<ShotActor> actors(2);
     for (int i = 0; i < 2; ++i) {
       props[i].kind = Prop::Person;
       props[i].head = r.actors[i];
       props[i].floor_z = o.roadmap.floor_z;
-      props[i].colour = i == 0 ? Rgb{60, 90, 200} : Rgb{200, 60, 60};
+      props[i].colour = actor_colour(i);
+      actors[i] = {i == 0 ? "A" : "B", r.actors[i], actor_colour(i)};
     }
-    Image sheet(cols * w + (cols + 1) * pad, 2 * h + 3 * pad, {25, 25, 25});
+    std::vector<Image> views;
     for (int m = 0; m < 2; ++m) {
       const EvalPath& p = r.paths[m];
-      if (!p.found()) continue;
       for (int c = 0; c < cols; ++c) {
+        if (!p.found()) {
+          views.emplace_back(w, h, Rgb{25, 25, 25});
+          continue;
+        }
         const double s = static_cast<double>(c) / (cols - 1);
         const EvalSample& e = p.samples[static_cast<size_t>(std::lround(s * (p.samples.size() - 1)))];
         ShotCamera cam;
@@ -421,21 +436,27 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
         cam.width = w;
         cam.height = h;
         Image img = render(ctx, cam, props);
+        ShotOverlay ov;
+        ov.title = p.name + ", " + fmt("%.0f%% of the path", 100 * e.s);
+        ov.status = "vs goal framing (+): position " + fmt("%.2f", e.to_goal.position) + ", size " +
+                    fmt("%.2f", e.to_goal.size) + ", view " + fmt("%.2f", e.to_goal.view_angle) +
+                    (e.both_visible ? "" : "; not both visible");
+        ov.actors = actors;
         for (int i = 0; i < 2; ++i) {
-          const dc_vec2 px = screen_to_pixel(cam, o.screen[i].x, o.screen[i].y);
-          img.cross(px.x, px.y, 9, {40, 200, 60}, 2.0);
-          if (auto at = project(cam, r.actors[i])) img.circle(at->x, at->y, 7, {230, 40, 40}, 2.0);
+          ov.wanted.push_back(r.goal.spec[i].screen);
+          ov.wanted_of.push_back(actors[i].name + " at goal");
         }
-        const std::string label = std::string(m == 0 ? "TAU" : "EUCLID") + " S=" + fmt("%.2f", e.s);
-        img.text(6, 6, label, {255, 255, 255}, 2);
-        img.text(6, h - 14,
-                 "POS " + fmt("%.2f", e.to_goal.position) + " SIZE " + fmt("%.2f", e.to_goal.size) + " VIEW " +
-                     fmt("%.2f", e.to_goal.view_angle) + (e.both_visible ? "" : "  NOT BOTH VISIBLE"),
-                 {255, 255, 255}, 1);
+        ov.thirds = false;
+        draw_overlay(img, cam, ov);
         img.save_png(file(std::string("shot_") + (m == 0 ? "tau" : "euclidean") + "_" + std::to_string(c) + ".png"));
-        sheet.paste(img, pad + c * (w + pad), pad + m * (h + pad));
+        views.push_back(std::move(img));
       }
     }
+    // Five columns: tau-space on the first row, Euclidean on the second.
+    const int pad = 6;
+    Image sheet(cols * w + (cols + 1) * pad, 2 * h + 3 * pad, {25, 25, 25});
+    for (size_t k = 0; k < views.size(); ++k)
+      sheet.paste(views[k], pad + static_cast<int>(k % cols) * (w + pad), pad + static_cast<int>(k / cols) * (h + pad));
     sheet.save_png(file("shots.png"));
   }
   return files;

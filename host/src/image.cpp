@@ -1,122 +1,89 @@
 #include "image.hpp"
 
-#include <stb_image_write.h>
-
 #include <algorithm>
-#include <cctype>
-#include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "command.hpp"
 
 namespace host {
 
-Image::Image(int w, int h, Rgb fill) : w_(w), h_(h), px_(static_cast<size_t>(w) * h * 3) {
-  for (int i = 0; i < w * h; ++i) {
-    px_[3 * i] = fill.r;
-    px_[3 * i + 1] = fill.g;
-    px_[3 * i + 2] = fill.b;
+namespace {
+
+cairo_surface_t* make_surface(int w, int h) {
+  if (w <= 0 || h <= 0) throw HostError("image size must be positive, got " + std::to_string(w) + "x" + std::to_string(h));
+  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(s);
+    throw HostError("cannot allocate a " + std::to_string(w) + "x" + std::to_string(h) + " image");
   }
+  return s;
+}
+
+// RGB24 keeps each pixel as a native-endian 0x00RRGGBB word.
+inline uint32_t pack(Rgb c) { return (uint32_t{c.r} << 16) | (uint32_t{c.g} << 8) | c.b; }
+
+}  // namespace
+
+Image::Image(int w, int h, Rgb fill) : w_(w), h_(h), s_(make_surface(w, h)) {
+  stride_ = cairo_image_surface_get_stride(s_);
+  cairo_surface_flush(s_);
+  uint8_t* d = cairo_image_surface_get_data(s_);
+  const uint32_t p = pack(fill);
+  for (int y = 0; y < h_; ++y) std::fill_n(reinterpret_cast<uint32_t*>(d + static_cast<size_t>(y) * stride_), w_, p);
+  cairo_surface_mark_dirty(s_);
+}
+
+Image::~Image() {
+  if (s_) cairo_surface_destroy(s_);
+}
+
+Image::Image(const Image& o) : w_(o.w_), h_(o.h_), stride_(o.stride_), s_(make_surface(o.w_, o.h_)) {
+  cairo_surface_flush(o.s_);
+  std::memcpy(cairo_image_surface_get_data(s_), cairo_image_surface_get_data(o.s_), static_cast<size_t>(h_) * stride_);
+  cairo_surface_mark_dirty(s_);
+}
+
+Image::Image(Image&& o) noexcept : w_(o.w_), h_(o.h_), stride_(o.stride_), s_(std::exchange(o.s_, nullptr)) {}
+
+Image& Image::operator=(Image o) noexcept {
+  std::swap(w_, o.w_);
+  std::swap(h_, o.h_);
+  std::swap(stride_, o.stride_);
+  std::swap(s_, o.s_);
+  return *this;
 }
 
 void Image::set(int x, int y, Rgb c) {
   if (x < 0 || y < 0 || x >= w_ || y >= h_) return;
-  uint8_t* p = &px_[(static_cast<size_t>(y) * w_ + x) * 3];
-  p[0] = c.r; p[1] = c.g; p[2] = c.b;
+  // The ray caster writes every pixel before any Pen draws, and Pens flush on destruction,
+  // so direct writes need no flush/mark_dirty pair per pixel.
+  reinterpret_cast<uint32_t*>(cairo_image_surface_get_data(s_) + static_cast<size_t>(y) * stride_)[x] = pack(c);
 }
 
 Rgb Image::get(int x, int y) const {
-  const uint8_t* p = &px_[(static_cast<size_t>(std::clamp(y, 0, h_ - 1)) * w_ + std::clamp(x, 0, w_ - 1)) * 3];
-  return {p[0], p[1], p[2]};
-}
-
-void Image::blend(int x, int y, Rgb c, double a) {
-  if (x < 0 || y < 0 || x >= w_ || y >= h_) return;
-  a = std::clamp(a, 0.0, 1.0);
-  const Rgb o = get(x, y);
-  set(x, y, {static_cast<uint8_t>(o.r + (c.r - o.r) * a), static_cast<uint8_t>(o.g + (c.g - o.g) * a),
-             static_cast<uint8_t>(o.b + (c.b - o.b) * a)});
-}
-
-void Image::line(double x0, double y0, double x1, double y1, Rgb c, double t) {
-  const double len = std::hypot(x1 - x0, y1 - y0);
-  const int steps = std::max(1, static_cast<int>(len * 2));
-  const int r = static_cast<int>(std::ceil(t / 2));
-  for (int i = 0; i <= steps; ++i) {
-    const double x = x0 + (x1 - x0) * i / steps, y = y0 + (y1 - y0) * i / steps;
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx)
-        if (dx * dx + dy * dy <= (t / 2 + 0.5) * (t / 2 + 0.5)) set(static_cast<int>(x) + dx, static_cast<int>(y) + dy, c);
-  }
-}
-
-void Image::circle(double cx, double cy, double r, Rgb c, double t) {
-  const int n = std::max(16, static_cast<int>(r * 6));
-  for (int i = 0; i < n; ++i) {
-    const double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n;
-    line(cx + r * std::cos(a0), cy + r * std::sin(a0), cx + r * std::cos(a1), cy + r * std::sin(a1), c, t);
-  }
-}
-
-void Image::disc(double cx, double cy, double r, Rgb c, double alpha) {
-  for (int y = static_cast<int>(cy - r); y <= static_cast<int>(cy + r) + 1; ++y)
-    for (int x = static_cast<int>(cx - r); x <= static_cast<int>(cx + r) + 1; ++x)
-      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r) blend(x, y, c, alpha);
-}
-
-void Image::cross(double cx, double cy, double r, Rgb c, double t) {
-  line(cx - r, cy, cx + r, cy, c, t);
-  line(cx, cy - r, cx, cy + r, c, t);
-}
-
-namespace {
-// 5x7 glyphs, one byte per row (low 5 bits), for ' '..'Z'.
-const uint8_t kFont[59][7] = {
-    {0, 0, 0, 0, 0, 0, 0},          {4, 4, 4, 4, 4, 0, 4},        {10, 10, 0, 0, 0, 0, 0},
-    {10, 31, 10, 10, 31, 10, 0},    {4, 15, 20, 14, 5, 30, 4},    {24, 25, 2, 4, 8, 19, 3},
-    {12, 18, 20, 8, 21, 18, 13},    {4, 4, 0, 0, 0, 0, 0},        {2, 4, 8, 8, 8, 4, 2},
-    {8, 4, 2, 2, 2, 4, 8},          {0, 4, 21, 14, 21, 4, 0},     {0, 4, 4, 31, 4, 4, 0},
-    {0, 0, 0, 0, 12, 4, 8},         {0, 0, 0, 31, 0, 0, 0},       {0, 0, 0, 0, 0, 12, 12},
-    {0, 1, 2, 4, 8, 16, 0},         {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},
-    {14, 17, 1, 2, 4, 8, 31},       {31, 2, 4, 2, 1, 17, 14},     {2, 6, 10, 18, 31, 2, 2},
-    {31, 16, 30, 1, 1, 17, 14},     {6, 8, 16, 30, 17, 17, 14},   {31, 1, 2, 4, 8, 8, 8},
-    {14, 17, 17, 14, 17, 17, 14},   {14, 17, 17, 15, 1, 2, 12},   {0, 12, 12, 0, 12, 12, 0},
-    {0, 12, 12, 0, 12, 4, 8},       {2, 4, 8, 16, 8, 4, 2},       {0, 0, 31, 0, 31, 0, 0},
-    {8, 4, 2, 1, 2, 4, 8},          {14, 17, 1, 2, 4, 0, 4},      {14, 17, 1, 13, 21, 21, 14},
-    {14, 17, 17, 17, 31, 17, 17},   {30, 17, 17, 30, 17, 17, 30}, {14, 17, 16, 16, 16, 17, 14},
-    {28, 18, 17, 17, 17, 18, 28},   {31, 16, 16, 30, 16, 16, 31}, {31, 16, 16, 30, 16, 16, 16},
-    {14, 17, 16, 23, 17, 17, 15},   {17, 17, 17, 31, 17, 17, 17}, {14, 4, 4, 4, 4, 4, 14},
-    {7, 2, 2, 2, 2, 18, 12},        {17, 18, 20, 24, 20, 18, 17}, {16, 16, 16, 16, 16, 16, 31},
-    {17, 27, 21, 21, 17, 17, 17},   {17, 17, 25, 21, 19, 17, 17}, {14, 17, 17, 17, 17, 17, 14},
-    {30, 17, 17, 30, 16, 16, 16},   {14, 17, 17, 17, 21, 18, 13}, {30, 17, 17, 30, 20, 18, 17},
-    {15, 16, 16, 14, 1, 1, 30},     {31, 4, 4, 4, 4, 4, 4},       {17, 17, 17, 17, 17, 17, 14},
-    {17, 17, 17, 17, 17, 10, 4},    {17, 17, 17, 21, 21, 21, 10}, {17, 17, 10, 4, 10, 17, 17},
-    {17, 17, 10, 4, 4, 4, 4},       {31, 1, 2, 4, 8, 16, 31}};
-}  // namespace
-
-void Image::text(int x, int y, const std::string& s, Rgb c, int scale) {
-  int cx = x;
-  for (char ch : s) {
-    int code = std::toupper(static_cast<unsigned char>(ch));
-    if (code == '_') code = '-';
-    if (code < ' ' || code > 'Z') code = '?';
-    const uint8_t* g = kFont[code - ' '];
-    for (int row = 0; row < 7; ++row)
-      for (int col = 0; col < 5; ++col)
-        if (g[row] >> (4 - col) & 1)
-          for (int sy = 0; sy < scale; ++sy)
-            for (int sx = 0; sx < scale; ++sx) set(cx + col * scale + sx, y + row * scale + sy, c);
-    cx += 6 * scale;
-  }
+  x = std::clamp(x, 0, w_ - 1);
+  y = std::clamp(y, 0, h_ - 1);
+  cairo_surface_flush(s_);
+  const uint32_t p = reinterpret_cast<const uint32_t*>(cairo_image_surface_get_data(s_) + static_cast<size_t>(y) * stride_)[x];
+  return {static_cast<uint8_t>(p >> 16), static_cast<uint8_t>(p >> 8), static_cast<uint8_t>(p)};
 }
 
 void Image::paste(const Image& o, int x, int y) {
-  for (int j = 0; j < o.h_; ++j)
-    for (int i = 0; i < o.w_; ++i) set(x + i, y + j, o.get(i, j));
+  cairo_t* cr = cairo_create(surface());
+  cairo_set_source_surface(cr, o.surface(), x, y);
+  cairo_paint(cr);
+  cairo_destroy(cr);
+}
+
+const uint8_t* Image::data() const {
+  cairo_surface_flush(s_);
+  return cairo_image_surface_get_data(s_);
 }
 
 void Image::save_png(const std::string& path) const {
-  if (!stbi_write_png(path.c_str(), w_, h_, 3, px_.data(), w_ * 3))
-    throw HostError("cannot write PNG '" + path + "'");
+  const cairo_status_t st = cairo_surface_write_to_png(s_, path.c_str());
+  if (st != CAIRO_STATUS_SUCCESS) throw HostError("cannot write PNG '" + path + "': " + cairo_status_to_string(st));
 }
 
 }  // namespace host

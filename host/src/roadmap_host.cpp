@@ -86,29 +86,4 @@ std::vector<dc_roadmap_edge> roadmap_edges(const Context& ctx) {
   return fetch<dc_roadmap_edge>(ctx, dc_roadmap_get_edges, "dc_roadmap_get_edges");
 }
 
-Svg roadmap_top_view(const Context& ctx, bool draw_edges) {
-  dc_scene_info info{};
-  info.size = sizeof info;
-  ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
-  const double span = std::max(info.bounds_max.x - info.bounds_min.x, info.bounds_max.y - info.bounds_min.y);
-  Svg svg(info.bounds_min.x, info.bounds_min.y, info.bounds_max.x, info.bounds_max.y, 900.0 / std::max(1.0, span));
-  svg.rect(info.bounds_min.x, info.bounds_min.y, info.bounds_max.x, info.bounds_max.y, "fill='#eee' stroke='black'");
-  for (const auto& s : roadmap_spheres(ctx))
-    svg.circle(s.centre.x, s.centre.y, s.radius, "fill='#4a90d9' fill-opacity='0.06' stroke='#4a90d9' stroke-opacity='0.35' stroke-width='0.5'");
-  if (draw_edges) {
-    const auto nodes = roadmap_nodes(ctx);
-    for (const auto& e : roadmap_edges(ctx))
-      svg.line(nodes[e.a].centre.x, nodes[e.a].centre.y, nodes[e.b].centre.x, nodes[e.b].centre.y,
-               "stroke='#888' stroke-opacity='0.25' stroke-width='0.3'");
-    for (const auto& n : nodes) svg.circle(n.centre.x, n.centre.y, 0.04, "fill='#333'");
-  }
-  return svg;
-}
-
-std::vector<std::pair<double, double>> xy_of(const dc_vec3* pts, int32_t n) {
-  std::vector<std::pair<double, double>> out;
-  for (int32_t i = 0; i < n; ++i) out.push_back({pts[i].x, pts[i].y});
-  return out;
-}
-
 }  // namespace host

@@ -1,11 +1,10 @@
 #pragma once
 // Host helpers shared by the roadmap, plan and evaluate commands: scene loading for flight,
-// a roadmap build with a terminal progress bar, array fetches and the top-view drawing.
+// a roadmap build with a terminal progress bar, and array fetches.
 #include <string>
 #include <vector>
 
 #include "command.hpp"
-#include "svg.hpp"
 
 namespace host {
 
@@ -29,9 +28,5 @@ std::string build_roadmap(const Context& ctx, const dc_roadmap_settings& setting
 std::vector<dc_sphere> roadmap_spheres(const Context& ctx);
 std::vector<dc_portal> roadmap_nodes(const Context& ctx);
 std::vector<dc_roadmap_edge> roadmap_edges(const Context& ctx);
-
-// Top view of the scene bounds, spheres and graph; callers add paths and write it.
-Svg roadmap_top_view(const Context& ctx, bool draw_edges);
-std::vector<std::pair<double, double>> xy_of(const dc_vec3* pts, int32_t n);
 
 }  // namespace host

@@ -1,6 +1,7 @@
 #include "run_loop.hpp"
 
 #include "roadmap_host.hpp"
+#include "shot.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -361,15 +362,23 @@ ShotCamera ScenarioRun::camera_of(int i, int width, int height) const {
   return cam;
 }
 
+std::vector<dc_obstacle_desc> ScenarioRun::obstacles_at(double t) const {
+  std::vector<dc_obstacle_desc> out;
+  for (const auto& [id, o] : obstacles_) {
+    out.push_back(o.shape);
+    out.back().centre = o.centre(t);
+  }
+  return out;
+}
+
 std::vector<Prop> ScenarioRun::props_for(int i) const {
-  static const Rgb palette[] = {{50, 90, 200}, {200, 60, 60}, {60, 160, 80}, {160, 90, 190}};
   std::vector<Prop> props;
   for (size_t k = 0; k < targets_.size(); ++k) {
     Prop p;
     p.kind = Prop::Person;
     p.head = v3(targets_[k].track.position(t_));
     p.floor_z = floor_z_;
-    p.colour = palette[k % 4];
+    p.colour = actor_colour(static_cast<int>(k));
     props.push_back(p);
   }
   for (size_t k = 0; k < drones_.size(); ++k) {

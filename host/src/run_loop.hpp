@@ -89,6 +89,11 @@ class ScenarioRun {
   std::string roadmap_summary() const { return roadmap_summary_; }
   int obstacle_count() const { return static_cast<int>(obstacles_.size()); }
   const nlohmann::json& doc() const { return sc_.doc; }
+  const Scenario& scenario() const { return sc_; }
+  const std::vector<RunDrone>& drones() const { return drones_; }
+  const std::vector<RunTarget>& targets() const { return targets_; }
+  // The scripted obstacles at time t, for renderers that keep their own scene context.
+  std::vector<dc_obstacle_desc> obstacles_at(double t) const;
 
  private:
   void load_roadmap(bool quiet);
