@@ -85,7 +85,9 @@ TEST(ReportHtml, RendersEveryPictureInHeadlessChromium) {
   EXPECT_TRUE(refs.count("topview.svg"));
   EXPECT_TRUE(refs.count("master_framing_error.svg"));
   EXPECT_TRUE(refs.count("one_master.png"));
-  if (video) EXPECT_TRUE(refs.count("master_camera.mp4"));
+  if (video) {
+    EXPECT_TRUE(refs.count("master_camera.mp4"));
+  }
   for (const auto& r : refs) EXPECT_TRUE(fs::exists(out / r)) << r;
 
   const std::string flags = " --headless --no-sandbox --disable-gpu --hide-scrollbars --allow-file-access-from-files "
