@@ -444,8 +444,9 @@ std::vector<std::string> write_evaluation(const Context& ctx, const EvaluateOpti
         ov.actors = actors;
         for (int i = 0; i < 2; ++i) {
           ov.wanted.push_back(r.goal.spec[i].screen);
-          ov.wanted_of.push_back(actors[i].name + " at goal");
+          ov.wanted_of.push_back(actors[i].name + " at the goal");
         }
+        ov.wanted_legend = "goal framing's screen position (the distances' reference)";
         ov.thirds = false;
         draw_overlay(img, cam, ov);
         img.save_png(file(std::string("shot_") + (m == 0 ? "tau" : "euclidean") + "_" + std::to_string(c) + ".png"));

@@ -27,7 +27,16 @@ void write_line_plot(const std::string& path, const PlotAxes& axes, const std::v
   if (!std::isfinite(axes.y_min)) ylo = std::floor(ylo / ys + 1e-9) * ys;
   if (!std::isfinite(axes.y_max)) yhi = std::ceil(yhi / ys - 1e-9) * ys;
 
-  const double left = 70, top = 60, w = 600, h = 260, legend_w = 240;
+  // The legend's width decides the page's: measured on a scratch surface first.
+  double legend_w = 0;
+  {
+    cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+    Pen m(scratch);
+    for (const auto& s : series) legend_w = std::max(legend_w, m.measure(s.name, 12, false).first);
+    cairo_surface_destroy(scratch);
+  }
+  legend_w += 60;
+  const double left = 70, top = 60, w = 600, h = 260;
   VectorFile file(path, left + w + legend_w + 20, top + h + 60);
   Pen& pen = file.pen();
   const auto X = [&](double x) { return left + (x - xlo) / (xhi - xlo) * w; };

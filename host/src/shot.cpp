@@ -67,7 +67,7 @@ ShotOverlay overlay_of(const std::string& drone, const dc_drone_output& out, con
     for (size_t a = 0; a < actor_ids.size() && a < actors.size(); ++a)
       if (actor_ids[a].index == out.framed[k].index && actor_ids[a].generation == out.framed[k].generation)
         whose = actors[a].name;
-    o.wanted_of.push_back(whose);
+    o.wanted_of.push_back(whose + " wanted");
   }
   return o;
 }
@@ -87,7 +87,7 @@ void draw_overlay(Image& img, const ShotCamera& cam, const ShotOverlay& o) {
     const dc_vec2 p = screen_to_pixel(cam, o.wanted[k].x, o.wanted[k].y);
     pen.symbol(Symbol::Cross, p.x, p.y, u * 1.6, {yellow, 2, 1, {}});
     if (k < o.wanted_of.size())
-      pen.text(p.x + u * 0.6, p.y + u * 0.4, o.wanted_of[k] + " wanted", {u * 0.8, yellow, false, Anchor::TopLeft, 0.45, {}});
+      pen.text(p.x + u * 0.6, p.y + u * 0.4, o.wanted_of[k], {u * 0.8, yellow, false, Anchor::TopLeft, 0.45, {}});
   }
   for (const auto& a : o.actors) {
     const auto p = project(cam, a.head);
@@ -101,7 +101,7 @@ void draw_overlay(Image& img, const ShotCamera& cam, const ShotOverlay& o) {
   if (o.legend) {
     const Stroke cross{yellow, 2, 1, {}}, ring{white, 1.5, 1, {}}, thirds{white, 1, 0.6, {3, 3}};
     std::vector<LegendEntry> entries;
-    if (!o.wanted.empty()) entries.push_back(LegendEntry{Symbol::Cross, cross, "requested screen position"});
+    if (!o.wanted.empty()) entries.push_back(LegendEntry{Symbol::Cross, cross, o.wanted_legend});
     if (!o.actors.empty()) entries.push_back(LegendEntry{Symbol::Ring, ring, "actor's head (framed point)"});
     if (o.thirds) entries.push_back(LegendEntry{Symbol::Line, thirds, "thirds"});
     pen.legend(u * 0.5, h - u * 0.5, entries, Anchor::BottomLeft, u * 0.75, true);

@@ -29,7 +29,8 @@ struct ShotOverlay {
   std::string status;                 // e.g. "plan exact, 2 replans"
   std::string time;                   // time code; empty: none
   std::vector<dc_vec2> wanted;        // requested screen positions, [-1, 1]^2
-  std::vector<std::string> wanted_of; // whose (same length as wanted)
+  std::vector<std::string> wanted_of; // their labels (same length as wanted)
+  std::string wanted_legend = "requested screen position";
   std::vector<ShotActor> actors;      // labelled where their heads project
   bool thirds = true;                 // rule-of-thirds guides
   bool legend = true;

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "command.hpp"
+#include "command_output.hpp"
 #include "report_html.hpp"
 #include "video.hpp"
 
@@ -34,15 +35,6 @@ int host_main(std::vector<std::string> args) {
   return action ? action() : 1;
 }
 
-std::string output_of(const std::string& cmd) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  ::pclose(p);
-  return out;
-}
 
 // The default scenario cut to 2 s, with absolute paths so it can live in a scratch folder.
 fs::path short_scenario(const fs::path& dir) {
@@ -93,7 +85,7 @@ TEST(ReportHtml, RendersEveryPictureInHeadlessChromium) {
   const std::string flags = " --headless --no-sandbox --disable-gpu --hide-scrollbars --allow-file-access-from-files "
                             "--virtual-time-budget=15000 --window-size=1400,2400 ";
   const std::string url = "file://" + fs::absolute(page).string();
-  const std::string dom = output_of("'" + chromium + "'" + flags + "--dump-dom '" + url + "' 2>/dev/null");
+  const std::string dom = command_output("'" + chromium + "'" + flags + "--dump-dom '" + url + "' 2>/dev/null");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-images=\"(\\d+)\" data-images-loaded=\"(\\d+)\"")))
       << "the page's check did not run; chromium printed " << dom.substr(0, 400);
@@ -102,7 +94,7 @@ TEST(ReportHtml, RendersEveryPictureInHeadlessChromium) {
   EXPECT_EQ(loaded, images) << "every picture rendered in the browser";
 
   const fs::path shot = dir / "screenshot.png";
-  output_of("'" + chromium + "'" + flags + "--screenshot='" + shot.string() + "' '" + url + "' 2>/dev/null");
+  command_output("'" + chromium + "'" + flags + "--screenshot='" + shot.string() + "' '" + url + "' 2>/dev/null");
   ASSERT_TRUE(fs::exists(shot)) << "chromium took no screenshot";
   cairo_surface_t* s = cairo_image_surface_create_from_png(shot.string().c_str());
   ASSERT_EQ(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);

@@ -10,6 +10,7 @@
 #include <regex>
 #include <set>
 
+#include "command_output.hpp"
 #include "draw.hpp"
 #include "image.hpp"
 #include "roadmap_host.hpp"
@@ -181,23 +182,20 @@ TEST(Video, FramesFollowTheRunAndCarryTheOverlay) {
   cam.width = 320;
   cam.height = 180;
   const dc_vec2 px = screen_to_pixel(cam, out.framed_screen[0].x, out.framed_screen[0].y);
-  int yellow = 0;
-  for (int dy = -3; dy <= 3; ++dy)
-    for (int dx = -3; dx <= 3; ++dx) {
-      const Rgb c = frames[0][0].get(static_cast<int>(px.x) + dx, static_cast<int>(px.y) + dy);
-      yellow += c.r > 200 && c.g > 180 && c.b < 120;
-    }
-  EXPECT_GE(yellow, 4) << "a yellow cross at the requested position";
+  const auto yellow_near = [&](const Image& img) {
+    int n = 0;
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) {
+        const Rgb c = img.get(static_cast<int>(px.x) + dx, static_cast<int>(px.y) + dy);
+        n += c.r > 200 && c.g > 180 && c.b < 120;
+      }
+    return n;
+  };
+  EXPECT_GE(yellow_near(frames[0][0]), 4) << "a yellow cross at the requested position";
   o.overlay = false;
   FrameRenderer plain(r.ctx, *r.run, o);
   const auto bare = plain.render({times.back()});
-  int yellow_bare = 0;
-  for (int dy = -3; dy <= 3; ++dy)
-    for (int dx = -3; dx <= 3; ++dx) {
-      const Rgb c = bare[0][0].get(static_cast<int>(px.x) + dx, static_cast<int>(px.y) + dy);
-      yellow_bare += c.r > 200 && c.g > 180 && c.b < 120;
-    }
-  EXPECT_EQ(yellow_bare, 0) << "--no-overlay draws nothing";
+  EXPECT_EQ(yellow_near(bare[0][0]), 0) << "--no-overlay draws nothing";
 }
 
 TEST(Video, MissingFfmpegIsAClearError) {
@@ -221,16 +219,6 @@ TEST(Video, MissingFfmpegIsAClearError) {
   ::setenv("PATH", saved.c_str(), 1);
 }
 
-// Reads a command's standard output.
-std::string output_of(const std::string& cmd) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  ::pclose(p);
-  return out;
-}
 
 TEST(Video, EncodesAnMp4PerDroneWithFfmpeg) {
   if (find_on_path("ffmpeg").empty() || find_on_path("ffprobe").empty())
@@ -246,7 +234,7 @@ TEST(Video, EncodesAnMp4PerDroneWithFfmpeg) {
   const auto info = write_video(r.ctx, *r.run, o, dir.string());
   const fs::path mp4 = dir / "master_camera.mp4";
   ASSERT_TRUE(fs::exists(mp4));
-  const std::string probe = output_of("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+  const std::string probe = command_output("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
                                       "stream=nb_read_frames,width,height,codec_name -of csv=p=0 '" + mp4.string() + "'");
   EXPECT_EQ(probe, "h264,320,180," + std::to_string(info["frames"].get<int>()) + "\n") << "ffprobe says " << probe;
 }
