@@ -11,7 +11,7 @@ namespace host {
 namespace {
 
 constexpr double kMapPixels = 760;   // the longer side of the map
-constexpr double kLegendWidth = 300; // the panel right of the map
+constexpr double kLegendWidth = 330; // the panel right of the map
 constexpr int kCell = 2;             // underlay cell side in page pixels
 
 }  // namespace
@@ -76,9 +76,9 @@ void TopView::underlay(const Context& ctx, const TopViewOptions& o, double floor
     const auto nodes = roadmap_nodes(ctx);
     const auto gx = [&](double x) { return (x - x0_) / cell_m; };
     const auto gy = [&](double y) { return (y1_ - y) / cell_m; };
-    const Stroke edge{{40, 60, 110}, 0.35, 0.5, {}};
+    const Stroke edge{{40, 60, 110}, 0.35, 0.15, {}};  // 50k edges on the studio: faint, or they hide the coverage
     for (const auto& e : roadmap_edges(ctx)) g.line(gx(nodes[e.a].centre.x), gy(nodes[e.a].centre.y), gx(nodes[e.b].centre.x), gy(nodes[e.b].centre.y), edge);
-    for (const auto& n : nodes) g.disc(gx(n.centre.x), gy(n.centre.y), 0.7, {20, 30, 60}, 0.8);
+    for (const auto& n : nodes) g.disc(gx(n.centre.x), gy(n.centre.y), 0.6, {20, 30, 60}, 0.5);
   }
   cairo_t* cr = pen().cr();
   cairo_save(cr);
