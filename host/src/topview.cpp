@@ -62,7 +62,7 @@ void TopView::underlay(const Context& ctx, const TopViewOptions& o, double floor
     for (int i = 0; i < cw; ++i) {
       const dc_ray_hit& h = hits[i];
       const double c = std::min(1.0f, cover[static_cast<size_t>(j) * cw + i]);
-      if (h.hit && h.kind == 0 && h.point.z > floor_z + 0.05) {
+      if (h.kind == DC_HIT_MESH && h.point.z > floor_z + 0.05) {
         const double f = std::clamp((h.point.z - floor_z) / height, 0.0, 1.0);
         const auto v = static_cast<uint8_t>(205 - 125 * f);
         img.set(i, j, {v, v, v});
