@@ -45,3 +45,10 @@ set_tests_properties(install_package PROPERTIES TIMEOUT 300)
 add_test(NAME samples_up_to_date
   COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:dronecine-gen-scenes> -DSAMPLES=${CMAKE_SOURCE_DIR}/samples/scenes
           -DWORK=${CMAKE_BINARY_DIR}/samples-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/samples_check.cmake)
+
+# Randomized safety episodes (docs/safety.md): a small fixed-seed set; the 1000-episode run is
+# the documented command `dronecine-host stress --episodes 1000 --seed 1`.
+add_test(NAME stress_small
+  COMMAND dronecine-host stress --episodes 30 --seed 1 --duration 8 --samples ${DC_SAMPLES_DIR}
+          -o ${CMAKE_BINARY_DIR}/stress_small.json)
+set_tests_properties(stress_small PROPERTIES TIMEOUT 600)

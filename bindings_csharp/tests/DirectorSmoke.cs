@@ -91,7 +91,8 @@ namespace DroneCine.Smoke
             Size<DroneSettings>(256);
             Size<ViewRequest>(88);
             Size<TrackedDrone>(96);
-            Size<DroneOutput>(256);
+            Size<DroneOutput>(320);
+            Size<SafetySettings>(48);
             Size<FramingInfo>(128);
             Size<CoordinationStats>(40);
             Offset<DroneSettings>("Control", 80);
@@ -102,6 +103,10 @@ namespace DroneCine.Smoke
             Offset<DroneOutput>("Framing", 192);
             Offset<DroneOutput>("Framed0", 208);
             Offset<DroneOutput>("FramedScreen0", 224);
+            Offset<DroneOutput>("ClearanceStatic", 256);
+            Offset<DroneOutput>("SafetyFlags", 304);
+            Offset<DroneOutput>("ThreatTime", 312);
+            Offset<SafetySettings>("Filter", 40);
             Offset<FramingInfo>("TargetCount", 68);
             Offset<FramingInfo>("AlphaMin", 80);
             Offset<CoordinationStats>("LastMs", 32);

@@ -73,7 +73,7 @@ namespace DroneCine.Smoke
                 var id = ctx.AddObstacle(d);
                 Assert.True(ctx.ObstacleCount == 1, "one obstacle");
                 Assert.Near(ctx.Clearance(new Vec3(2, 3, 2.0)), 0.5, 1e-9, "clearance to the sphere");
-                ctx.MoveObstacle(id, new Vec3(8, 8, 2.0), 0);
+                ctx.SetObstaclePose(id, new Vec3(8, 8, 2.0), 0, new Vec3(0.5, 0, 0));
                 Assert.True(ctx.Clearance(new Vec3(2, 3, 2.0)) > 1.0, "moved away");
                 ctx.RemoveObstacle(id);
                 Assert.Throws(Status.UnknownId, () => ctx.RemoveObstacle(id), "stale id");

@@ -145,4 +145,9 @@ dc_vec3 ScriptedObstacle::centre(double t) const {
   return {p.x(), p.y(), p.z()};
 }
 
+dc_vec3 ScriptedObstacle::velocity(double t) const {
+  const Vec3 v = path.velocity(t);
+  return {v.x(), v.y(), v.z()};
+}
+
 }  // namespace dronecine::sim

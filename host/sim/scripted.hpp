@@ -66,6 +66,7 @@ struct ScriptedObstacle {
   WaypointTrack path;
   static ScriptedObstacle from_json(const nlohmann::json& j);
   dc_vec3 centre(double t) const;
+  dc_vec3 velocity(double t) const;  // m/s of the waypoint segment t is on
 };
 
 }  // namespace dronecine::sim

@@ -11,6 +11,7 @@
 
 #include "roadmap_host.hpp"
 #include "run_loop.hpp"
+#include "safety_report.hpp"
 #include "svg.hpp"
 
 namespace host {
@@ -202,7 +203,12 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   report["coordination"] = {{"assignments", cs.assignments}, {"repairs", cs.repairs}, {"hard_conflicts_now", cs.hard_conflicts},
                             {"soft_conflicts_now", cs.soft_conflicts}};
   nlohmann::json drones = nlohmann::json::array();
+  dc_safety_settings safety = dc_default_safety_settings();
+  ctx.check(dc_safety_get(ctx.get(), &safety), "dc_safety_get");
+  int contact = 0;
   for (auto& d : run.drones()) {
+    const SafetyTally st = tally_safety(d, safety.margin);
+    contact += st.contact_ticks();
     std::vector<double> ep, es, ev, track, plan_ms, smooth_ms;
     double min_clear = INFINITY;
     int plans = 0, framed = 0, visible_all = 0, hard = 0;
@@ -236,10 +242,14 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
                       {"framing_error", {{"position", json_of(stat_of(ep))}, {"size", json_of(stat_of(es))}, {"view_angle", json_of(stat_of(ev))}}},
                       {"framed_fraction_all_targets_visible", framed ? static_cast<double>(visible_all) / framed : 0.0},
                       {"steps_with_hard_conflicts", hard},
-                      {"final_mode", mode_name(d.samples.empty() ? 0 : d.samples.back().out.mode)}});
+                      {"final_mode", mode_name(d.samples.empty() ? 0 : d.samples.back().out.mode)},
+                      {"safety", safety_json(st)}});
     std::printf("  drone      %-8s %3d plans, tracking %.3f m mean / %.3f m max, min clearance %.2f m, framing err %.3f/%.3f/%.3f\n",
                 d.name.c_str(), plans, trk.mean, trk.max, min_clear, stat_of(ep).mean, stat_of(es).mean, stat_of(ev).mean);
+    std::printf("  safety     %-8s %s\n", d.name.c_str(), safety_line(st).c_str());
   }
+  report["safety"] = {{"margin_m", safety.margin}, {"horizon_s", safety.horizon}, {"contact_ticks", contact},
+                      {"contact", contact > 0}};
   report["drones"] = drones;
   report["shots"] = shots;
   write_topview(ctx, run, (fs::path(out_dir) / "topview.svg").string());
@@ -250,6 +260,10 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   std::printf("  simulated  %.1f s in %d ticks (%.0f ms), %zu shot times, coordination: %d assignments, %d repairs\n",
               run.time(), ticks, sim_ms, shots.size(), cs.assignments, cs.repairs);
   std::printf("  wrote      %s, topview.svg, *_trajectory.csv, *_framing_error.svg, shots\n", report_file.c_str());
+  if (contact > 0) {
+    std::printf("  CONTACT    a drone was inside its radius for %d ticks: exit status %d\n", contact, kExitContact);
+    return kExitContact;
+  }
   return 0;
 }
 

@@ -1,6 +1,7 @@
 #include "run_loop.hpp"
 
 #include "roadmap_host.hpp"
+#include "safety_report.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -68,6 +69,7 @@ ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, boo
   ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
   floor_z_ = info.floor_z;
   load_roadmap(quiet);
+  apply_scenario_safety(ctx, d);
   if (d.contains("framings"))
     ctx.check(dc_framing_library_load(ctx.get(), sc.resolve(d["framings"].get<std::string>()).c_str()),
               "loading the framing library");
@@ -233,7 +235,8 @@ void ScenarioRun::move_world(double t) {
     ctx_.check(dc_target_set(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
     if (tg.path.empty() || std::hypot(tg.path.back().x - p.x(), tg.path.back().y - p.y()) > 0.05) tg.path.push_back(v3(p));
   }
-  for (auto& [id, o] : obstacles_) ctx_.check(dc_obstacle_move(ctx_.get(), id, o.centre(t), o.shape.yaw), "moving an obstacle");
+  for (auto& [id, o] : obstacles_)
+    ctx_.check(dc_obstacle_set_pose(ctx_.get(), id, o.centre(t), o.shape.yaw, o.velocity(t)), "moving an obstacle");
 }
 
 std::vector<dc_drone_output> ScenarioRun::director_step(double dt) {

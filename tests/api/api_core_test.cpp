@@ -134,13 +134,15 @@ TEST(ApiObstacles, GenerationsCatchStaleIds) {
   EXPECT_GT(a.generation, 0u);
   ASSERT_EQ(dc_obstacle_remove(x.c, a), DC_OK);
   ASSERT_EQ(dc_obstacle_add(x.c, &d, &b), DC_OK);
-  EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_ERROR_UNKNOWN_ID);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, a, {3, 3, 2}, 0, {0, 0, 0}), DC_ERROR_UNKNOWN_ID);
   EXPECT_NE(x.error().find("stale"), std::string::npos);
-  EXPECT_EQ(dc_obstacle_move(x.c, dc_obstacle_id{}, {3, 3, 2}, 0), DC_ERROR_UNKNOWN_ID) << "all-zero id is none";
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, dc_obstacle_id{}, {3, 3, 2}, 0, {0, 0, 0}), DC_ERROR_UNKNOWN_ID) << "all-zero id is none";
   x.error();
-  EXPECT_EQ(dc_obstacle_move(x.c, b, {3, 3, NAN}, 0), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, b, {3, 3, NAN}, 0, {0, 0, 0}), DC_ERROR_INVALID_ARGUMENT);
   x.error();
-  EXPECT_EQ(dc_obstacle_move(x.c, b, {3, 3, 2}, 0), DC_OK);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, b, {3, 3, 2}, 0, {0, NAN, 0}), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("velocity"), std::string::npos);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, b, {3, 3, 2}, 0, {1.1, 0, 0}), DC_OK);
   int32_t n = 0;
   EXPECT_EQ(dc_obstacle_count(x.c, &n), DC_OK);
   EXPECT_EQ(n, 1);
@@ -156,7 +158,7 @@ TEST(ApiObstacles, SurviveASceneReload) {
   dc_obstacle_id a;
   ASSERT_EQ(dc_obstacle_add(x.c, &d, &a), DC_OK);
   x.load_cube();
-  EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_OK) << x.error();
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, a, {3, 3, 2}, 0, {0, 0, 0}), DC_OK) << x.error();
 }
 
 TEST(ApiScene, RaycastBatchReportsKinds) {

@@ -180,7 +180,7 @@ TEST(SceneObstacles, UpdatesChangeEveryQuery) {
   EXPECT_EQ(h->kind, HitKind::Obstacle);
   EXPECT_NEAR(h->t, 0.5, 1e-9);
   EXPECT_NEAR(h->normal.y(), -1.0, 1e-4);
-  sc.obstacles().move(id, Vec3(8, 8, 1.5), 0);
+  sc.obstacles().set_pose(id, Vec3(8, 8, 1.5), 0, Vec3::Zero());
   EXPECT_NEAR(sc.clearance(p), 1.5, 1e-6);
   EXPECT_TRUE(sc.segment_visible(Vec3(2, 2, 1.5), Vec3(2, 4, 1.5)));
   sc.obstacles().remove(id);
@@ -221,7 +221,7 @@ TEST(SceneObstacles, StaleAndUnknownIdsAreErrors) {
   const auto b = set.add(s);  // reuses the slot with a new generation
   EXPECT_EQ(a.index, b.index);
   EXPECT_NE(a.generation, b.generation);
-  EXPECT_EQ(status_of([&] { set.move(a, Vec3(1, 1, 1), 0); }), Status::UnknownId);
+  EXPECT_EQ(status_of([&] { set.set_pose(a, Vec3(1, 1, 1), 0, Vec3::Zero()); }), Status::UnknownId);
   EXPECT_EQ(status_of([&] { set.remove({0, 0}); }), Status::UnknownId);
   EXPECT_EQ(status_of([&] { set.remove({99, 1}); }), Status::UnknownId);
   EXPECT_EQ(set.count(), 1);

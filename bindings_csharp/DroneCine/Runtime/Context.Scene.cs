@@ -83,10 +83,12 @@ namespace DroneCine
             return id;
         }
 
-        public void MoveObstacle(ObstacleId id, Vec3 centre, double yaw)
+        /// <summary>The obstacle's pose now and its velocity (m/s, world frame), which the
+        /// director predicts it on with.</summary>
+        public void SetObstaclePose(ObstacleId id, Vec3 centre, double yaw, Vec3 velocity)
         {
             if (id.IsNone) throw new ArgumentException("obstacle id is none", "id");
-            Check(Native.dc_obstacle_move(Handle, id, centre, yaw));
+            Check(Native.dc_obstacle_set_pose(Handle, id, centre, yaw, velocity));
         }
 
         public void RemoveObstacle(ObstacleId id)

@@ -115,6 +115,21 @@ namespace DroneCine
         public int FramedCount;           // targets framed now (0: none)
         public TargetId Framed0, Framed1;
         public Vec2 FramedScreen0, FramedScreen1;
+        // Safety: m from the drone's centre to the nearest surface of each HazardKind
+        // (clearance[6] in the header); +inf when there is none of that kind.
+        public double ClearanceStatic, ClearanceObstacles, ClearanceDrones, ClearanceBounds, ClearanceRegions, ClearanceTargets;
+        public SafetyFlags SafetyFlags;   // what the safety layer did this step
+        public int ThreatKind;            // HazardKind predicted at the goal or drone, -1 none
+        public double ThreatTime;         // s until it is predicted within radius + margin + 0.25 m
+        /// <summary>The smallest clearance over every hazard kind (m, centre to surface).</summary>
+        public double MinClearance
+        {
+            get
+            {
+                return Math.Min(Math.Min(Math.Min(ClearanceStatic, ClearanceObstacles), Math.Min(ClearanceDrones, ClearanceBounds)),
+                                Math.Min(ClearanceRegions, ClearanceTargets));
+            }
+        }
     }
 
     /// <summary>dc_framing_info: one framing of the loaded library.</summary>

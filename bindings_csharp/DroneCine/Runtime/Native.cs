@@ -118,7 +118,7 @@ namespace DroneCine
 
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern ObstacleDesc dc_default_obstacle_desc();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_add(ContextHandle ctx, ref ObstacleDesc d, out ObstacleId id);
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_move(ContextHandle ctx, ObstacleId id, Vec3 centre, double yaw);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_set_pose(ContextHandle ctx, ObstacleId id, Vec3 centre, double yaw, Vec3 velocity);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_remove(ContextHandle ctx, ObstacleId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_count(ContextHandle ctx, out int count);
 

@@ -187,8 +187,10 @@ typedef struct dc_obstacle_desc {
 
 DC_API dc_obstacle_desc dc_default_obstacle_desc(void);
 DC_API dc_status dc_obstacle_add(dc_context* ctx, const dc_obstacle_desc* desc, dc_obstacle_id* out_id);
-/* Moves an obstacle: new centre and yaw; shape and size stay. */
-DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw);
+/* An obstacle's pose now: centre (m, world frame), yaw (rad about Z) and velocity (m/s, world
+ * frame; zero for a still prop). Shape and size stay. The director predicts the obstacle on
+ * at this velocity over its safety horizon (dc_safety_settings) and keeps drones clear of it. */
+DC_API dc_status dc_obstacle_set_pose(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw, dc_vec3 velocity);
 DC_API dc_status dc_obstacle_remove(dc_context* ctx, dc_obstacle_id id);
 DC_API dc_status dc_obstacle_count(dc_context* ctx, int32_t* out_count);
 
@@ -830,6 +832,41 @@ DC_API dc_status dc_drone_request_hold(dc_context* ctx, dc_drone_id drone);
 /* m/s along a sketched path, clamped to [0, max_speed]. */
 DC_API dc_status dc_drone_set_speed_input(dc_context* ctx, dc_drone_id drone, double speed);
 
+/* What a drone keeps clear of, as indexed in dc_drone_output.clearance. */
+typedef enum dc_hazard_kind {
+  DC_HAZARD_STATIC = 0,   /* the scene's static mesh */
+  DC_HAZARD_OBSTACLE = 1, /* dynamic obstacles, predicted at their velocity */
+  DC_HAZARD_DRONE = 2,    /* other drones (their centre to this drone's centre, minus their radius) */
+  DC_HAZARD_BOUNDS = 3,   /* the flight bounds, floor and ceiling */
+  DC_HAZARD_REGION = 4,   /* the caller's no-fly regions (dc_roadmap_set_regions) */
+  DC_HAZARD_TARGET = 5,   /* actors: a vertical capsule from the framed point down to the floor */
+  DC_HAZARD_KIND_FORCE32 = 0x7fffffff
+} dc_hazard_kind;
+#define DC_HAZARD_KIND_COUNT 6
+
+typedef enum dc_safety_flag {
+  DC_SAFETY_FILTERED = 1, /* the last-line filter changed the controller's command */
+  DC_SAFETY_DODGING = 2,  /* a moving hazard is predicted at the goal: flying to a dodge point */
+  DC_SAFETY_ESCAPING = 4, /* inside radius + margin of something: leaving along rising clearance */
+  DC_SAFETY_FLAG_FORCE32 = 0x7fffffff
+} dc_safety_flag;
+
+/* How every drone of the context is kept clear of everything it knows about: static
+ * geometry, obstacles (predicted at their velocity), other drones, the bounds, the caller's
+ * no-fly regions and actors. Safety wins over framing. */
+typedef struct dc_safety_settings {
+  int32_t size;          /* sizeof(dc_safety_settings) */
+  double margin;         /* m kept beyond each drone's radius, [0, 5]; default 0.2 */
+  double horizon;        /* s of constant-velocity prediction, [0.5, 30]; default 2.5 */
+  double brake_fraction; /* of g tan(max_tilt) the filter counts on to brake, (0, 1]; default 0.7 */
+  double target_radius;  /* m, an actor's body radius, [0, 2]; default 0.3 */
+  int32_t filter;        /* 1: the last-line filter shapes every command (default); 0: off (diagnostics) */
+} dc_safety_settings;
+
+DC_API dc_safety_settings dc_default_safety_settings(void);
+DC_API dc_status dc_safety_set(dc_context* ctx, const dc_safety_settings* settings);
+DC_API dc_status dc_safety_get(dc_context* ctx, dc_safety_settings* out);
+
 typedef struct dc_tracked_drone {
   dc_drone_id id;
   dc_drone_state state;
@@ -837,7 +874,9 @@ typedef struct dc_tracked_drone {
 } dc_tracked_drone;
 
 /* Advances the director by dt seconds (0 < dt <= 1) with the tracked drones (drones not
- * listed keep their last state). Replans when a path would collide or the targets moved. */
+ * listed keep their last state). Replans when a path would collide or the targets moved;
+ * moves a drone out of a moving hazard's predicted way; every command it returns has passed
+ * the safety filter (dc_safety_settings). Never changes the caller's roadmap regions. */
 DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tracked, int32_t count);
 
 typedef struct dc_drone_output {
@@ -864,6 +903,13 @@ typedef struct dc_drone_output {
   int32_t framed_count;    /* targets the camera frames now (0: none) */
   dc_target_id framed[2];  /* ... which ones */
   dc_vec2 framed_screen[2];/* ... and where on screen they are wanted */
+  /* Safety (docs/safety.md). Per dc_hazard_kind, m from the drone's centre (tracked state) to
+   * the nearest surface of that kind; a value below the drone's radius means contact; +inf
+   * when there is none of that kind. */
+  double clearance[DC_HAZARD_KIND_COUNT];
+  int32_t safety_flags;    /* dc_safety_flag bits of this step */
+  int32_t threat_kind;     /* dc_hazard_kind of the hazard predicted at the goal or drone, -1 none */
+  double threat_time;      /* s until it is predicted within radius + margin + 0.25 m */
 } dc_drone_output;
 
 /* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,

@@ -80,6 +80,11 @@ void fill_outputs(dc_context* ctx) {
         o.framed_screen[i] = {d.view.screen[i].x(), d.view.screen[i].y()};
       }
     }
+    for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k) o.clearance[k] = out.gaps[k];
+    o.safety_flags = (out.filtered ? DC_SAFETY_FILTERED : 0) | (out.dodging ? DC_SAFETY_DODGING : 0) |
+                     (out.escaping ? DC_SAFETY_ESCAPING : 0);
+    o.threat_kind = out.threat_kind;
+    o.threat_time = out.threat_time;
     ctx->step_results.push_back(o);
   });
 }
@@ -218,6 +223,45 @@ DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tra
     }
     ctx->director.step(world_of(ctx), dt, states);
     fill_outputs(ctx);
+  });
+}
+
+DC_API dc_safety_settings dc_default_safety_settings(void) {
+  const safety::SafetySettings d;
+  dc_safety_settings s{};
+  s.size = sizeof(dc_safety_settings);
+  s.margin = d.margin;
+  s.horizon = d.horizon;
+  s.brake_fraction = d.brake_fraction;
+  s.target_radius = d.target_radius;
+  s.filter = d.filter ? 1 : 0;
+  return s;
+}
+
+DC_API dc_status dc_safety_set(dc_context* ctx, const dc_safety_settings* settings) {
+  return guarded(ctx, "dc_safety_set", [&] {
+    require_settings(settings, "settings");
+    if (settings->filter != 0 && settings->filter != 1)
+      fail(Status::InvalidArgument, "settings->filter must be 0 or 1, got ", settings->filter);
+    safety::SafetySettings s;
+    s.margin = settings->margin;
+    s.horizon = settings->horizon;
+    s.brake_fraction = settings->brake_fraction;
+    s.target_radius = settings->target_radius;
+    s.filter = settings->filter != 0;
+    ctx->director.set_safety_settings(s);
+  });
+}
+
+DC_API dc_status dc_safety_get(dc_context* ctx, dc_safety_settings* out) {
+  return guarded(ctx, "dc_safety_get", [&] {
+    require_settings(out, "out");
+    const auto& s = ctx->director.safety_settings();
+    out->margin = s.margin;
+    out->horizon = s.horizon;
+    out->brake_fraction = s.brake_fraction;
+    out->target_radius = s.target_radius;
+    out->filter = s.filter ? 1 : 0;
   });
 }
 

@@ -167,10 +167,10 @@ DC_API dc_status dc_obstacle_add(dc_context* ctx, const dc_obstacle_desc* desc, 
   });
 }
 
-DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw) {
-  return guarded(ctx, "dc_obstacle_move", [&] {
+DC_API dc_status dc_obstacle_set_pose(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw, dc_vec3 velocity) {
+  return guarded(ctx, "dc_obstacle_set_pose", [&] {
     require_finite(yaw, "yaw");
-    require_scene(ctx).obstacles().move(to_id(id), to_vec(centre, "centre"), yaw);
+    require_scene(ctx).obstacles().set_pose(to_id(id), to_vec(centre, "centre"), yaw, to_vec(velocity, "velocity"));
   });
 }
 

@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "orientation/feasible_orientation.hpp"
+#include "safety/prediction.hpp"
 #include "toric/drone_toric_space.hpp"
 #include "toric/toric_surface.hpp"
 
@@ -211,47 +212,52 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
     Drone& d = drones_.get(t.id);
     d.state = t.state;
   }
-  const bool tagged = world.map && world.tags && world.scene;
-  // Every drone plans around the others (a box of both radii plus a margin about each), and
-  // slaves also around the master's shot (section 7.3, figure 10).
-  const auto plan_regions = [&](Id self, bool slave) {
-    std::vector<roadmap::ConvexRegion> regions;
-    if (slave)
-      if (auto f = master_frustum_region()) regions.push_back(*f);
-    const Drone& me = drones_.get(self);
-    drones_.for_each([&](Id other, const Drone& o) {
-      if (other == self) return;
-      const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
-      roadmap::ConvexRegion box;
-      for (int axis = 0; axis < 3; ++axis) {
-        Vec3 n = Vec3::Zero();
-        n[axis] = 1;
-        box.planes.push_back({n, o.state.position[axis] + h});
-        box.planes.push_back({-n, -(o.state.position[axis] - h)});
-      }
-      regions.push_back(box);
-    });
-    if (tagged) {
-      world.tags->set_regions(std::move(regions));
-      world.tags->update(*world.map, world.scene->obstacles());
-    }
-  };
   // The master first: the slaves plan around where it films from.
   drones_.for_each([&](Id id, Drone& d) {
     if (d.spec.role != Role::Master) return;
-    plan_regions(id, false);
+    prepare_overlay(world, id, false);
     update_drone(world, d, dt);
   });
   coordinate_slaves(world);
   drones_.for_each([&](Id id, Drone& d) {
     if (d.spec.role == Role::Master) return;
-    plan_regions(id, true);
+    prepare_overlay(world, id, true);
     update_drone(world, d, dt);
   });
-  if (tagged) {
-    world.tags->set_regions({});
-    world.tags->update(*world.map, world.scene->obstacles());
+}
+
+void Director::prepare_overlay(const World& world, Id self, bool slave) {
+  if (!(world.map && world.tags && world.scene)) return;
+  if (overlay_map_ != world.map || overlay_.flags_size() != static_cast<size_t>(world.map->node_count())) {
+    overlay_ = roadmap::Tags(*world.map);
+    overlay_map_ = world.map;
   }
+  // The caller's no-fly regions come first and are never dropped; then every other drone (a
+  // box of both radii plus a margin about it and where it is heading), slaves also around the
+  // master's shot (section 7.3, figure 10), and where moving obstacles will be.
+  std::vector<roadmap::ConvexRegion> regions = world.tags->regions();
+  caller_regions_ = regions.size();
+  if (slave)
+    if (auto f = master_frustum_region()) regions.push_back(*f);
+  const Drone& me = drones_.get(self);
+  drones_.for_each([&](Id other, const Drone& o) {
+    if (other == self) return;
+    const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
+    const Vec3 ahead = o.state.position + o.state.velocity * settings_.drone_prediction;
+    roadmap::ConvexRegion box;
+    for (int axis = 0; axis < 3; ++axis) {
+      Vec3 n = Vec3::Zero();
+      n[axis] = 1;
+      box.planes.push_back({n, std::max(o.state.position[axis], ahead[axis]) + h});
+      box.planes.push_back({-n, -(std::min(o.state.position[axis], ahead[axis]) - h)});
+    }
+    regions.push_back(box);
+  });
+  safety::Surroundings env;
+  env.scene = world.scene;
+  for (auto& r : safety::swept_regions(env, safety_.horizon, safety_.margin)) regions.push_back(std::move(r));
+  overlay_.set_regions(std::move(regions));
+  overlay_.update(*world.map, world.scene->obstacles());
 }
 
 void Director::update_drone(const World& w, Drone& d, double dt) {
@@ -270,15 +276,20 @@ void Director::update_drone(const World& w, Drone& d, double dt) {
   if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
       !d.needs_plan && d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until)) {
     // Only the part still ahead matters: a moving obstacle behind the drone is no reason to replan.
-    const auto validity = plan::check_path(plan::PlanInputs{*w.map, *w.tags, *w.scene}, d.path);
+    const auto validity = plan::check_path(plan::PlanInputs{*w.map, overlay_, *w.scene}, d.path);
     if (!validity.valid) {
       const double done = d.follower ? d.follower->last().closest_u / std::max(1e-9, d.follower->last().length) : 0.0;
       const double bad_at = static_cast<double>(validity.first_bad_segment + 1) / std::max<size_t>(1, d.path.points.size() - 1);
       if (bad_at >= done) d.needs_plan = true;
     }
   }
-  if (d.needs_plan && d.mode != Mode::Idle && d.mode != Mode::Manual) plan(w, d);
+  // Safety before framing: a predicted hazard at the goal (or the drone already inside radius
+  // + margin) sends it to a dodge point first; planning waits until the goal is clear again.
+  const auto env = surroundings_of(w, d);
+  guard(env, d);
+  if (d.needs_plan && !d.dodge && d.mode != Mode::Idle && d.mode != Mode::Manual) plan(w, d);
   follow(w, d, dt);
+  filter_command(env, d, dt);
 }
 
 }  // namespace dronecine::director

@@ -11,6 +11,8 @@
 #include "plan/planner.hpp"
 #include "roadmap/dynamic_tags.hpp"
 #include "roadmap/roadmap.hpp"
+#include "safety/hazards.hpp"
+#include "safety/safety_settings.hpp"
 #include "scene/scene.hpp"
 
 namespace dronecine::director {
@@ -45,14 +47,18 @@ struct DirectorSettings {
   // 0.1 m is a seventh of replan_distance and 0.1 rad well inside the 12-degree frustum margin,
   // so no decision the coordinator makes can change in between.
   double coordination_tolerance = 0.1;
+  // Other drones' planning boxes also cover where they will be this many seconds on at their
+  // current velocity: a slave does not plan through the master's next second.
+  double drone_prediction = 1.0;
 };
 
 // What a step reads besides the drones: the static scene with its obstacles, and the
-// roadmap with its tags (nullptr: no roadmap, requests then fly straight lines if free).
+// roadmap with the caller's tags (nullptr: no roadmap, requests then fly straight lines if
+// free). The caller's tags are only read: the director plans on its own overlay of them.
 struct World {
   const scene::Scene* scene = nullptr;
   const roadmap::Roadmap* map = nullptr;
-  roadmap::Tags* tags = nullptr;
+  const roadmap::Tags* tags = nullptr;
 };
 
 struct Tracked {
@@ -90,6 +96,8 @@ class Director {
   void for_each_drone(F&& f) { drones_.for_each(f); }
 
   DirectorSettings& settings() { return settings_; }
+  const safety::SafetySettings& safety_settings() const { return safety_; }
+  void set_safety_settings(const safety::SafetySettings& s);
 
   // Multi-drone coordination (section 7): with a framing library, slaves are assigned
   // framings around the master's targets by min-conflict, then kept by local repair.
@@ -116,6 +124,14 @@ class Director {
   void orient(Drone& d, const Vec3& eye);
   void coordinate_slaves(const World& w);
   std::optional<roadmap::ConvexRegion> master_frustum_region() const;
+  // The overlay the planners read: the caller's regions plus the director's own (other
+  // drones, the master's shot, obstacle sweeps), on tags the director owns.
+  void prepare_overlay(const World& w, Id self, bool slave);
+  // Safety (director_safety.cpp): what the drone must keep clear of, the predictions that
+  // move its goal out of a hazard's way, and the last-line filter on its command.
+  safety::Surroundings surroundings_of(const World& w, const Drone& self) const;
+  void guard(const safety::Surroundings& env, Drone& d);
+  void filter_command(const safety::Surroundings& env, Drone& d, double dt);
 
   common::SlotMap<Drone> drones_{"drone"};
   common::SlotMap<Target> targets_{"target"};
@@ -125,6 +141,10 @@ class Director {
   coordinate::CoordinationSettings coord_settings_;
   CoordinationStats coord_stats_;
   std::vector<double> coord_key_;  // what the last coordination was computed from
+  safety::SafetySettings safety_;
+  roadmap::Tags overlay_;                      // the director's own tags (see prepare_overlay)
+  const roadmap::Roadmap* overlay_map_ = nullptr;
+  size_t caller_regions_ = 0;                  // the first regions of overlay_ are the caller's
 };
 
 }  // namespace dronecine::director

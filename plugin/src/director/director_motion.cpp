@@ -81,28 +81,29 @@ void Director::plan(const World& w, Drone& d) {
       req.safety_distance = d.spec.model.safety_distance;
       req.occlusion_weight = d.view.occlusion_weight;
       req.motion = motion;
-      path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
+      path = planner_.plan_framing(plan::PlanInputs{*w.map, overlay_, *w.scene}, req);
       const bool failed = path.status == plan::PlanStatus::NoPath || path.status == plan::PlanStatus::InvalidStart ||
                           path.status == plan::PlanStatus::InvalidGoal;
-      if (failed && !w.tags->regions().empty()) {
-        // A drone that starts inside a region (the master's frustum, another drone's box),
-        // or whose goal touches one, still has to move: plan again without exactly those
-        // regions, and give the path time to leave them before re-checking it.
-        const auto regions = w.tags->regions();
-        std::vector<roadmap::ConvexRegion> kept;
+      if (failed && overlay_.regions().size() > caller_regions_) {
+        // A drone that starts inside one of the director's own regions (the master's frustum,
+        // another drone's box, an obstacle's sweep), or whose goal touches one, still has to
+        // move: plan again on a copy of the overlay without exactly those regions (the caller's
+        // no-fly regions always stay; the safety filter guards the rest), and give the path time
+        // to leave them before re-checking it.
+        const auto& regions = overlay_.regions();
+        std::vector<roadmap::ConvexRegion> kept(regions.begin(), regions.begin() + caller_regions_);
         const auto inside = [](const roadmap::ConvexRegion& r, const Vec3& p, double margin) {
           for (const auto& pl : r.planes)
             if (pl.normal.dot(p) > pl.offset + margin) return false;
           return true;
         };
         const double margin = 2 * d.spec.radius + 0.5;
-        for (const auto& r : regions)
-          if (!inside(r, start, margin) && !inside(r, goal, margin)) kept.push_back(r);
-        w.tags->set_regions(kept);
-        w.tags->update(*w.map, w.scene->obstacles());
-        path = planner_.plan_framing(plan::PlanInputs{*w.map, *w.tags, *w.scene}, req);
-        w.tags->set_regions(regions);
-        w.tags->update(*w.map, w.scene->obstacles());
+        for (size_t i = caller_regions_; i < regions.size(); ++i)
+          if (!inside(regions[i], start, margin) && !inside(regions[i], goal, margin)) kept.push_back(regions[i]);
+        roadmap::Tags fallback = overlay_;
+        fallback.set_regions(std::move(kept));
+        fallback.update(*w.map, w.scene->obstacles());
+        path = planner_.plan_framing(plan::PlanInputs{*w.map, fallback, *w.scene}, req);
         d.skip_check_until = settings_.fallback_grace;
       }
     } else {
@@ -113,7 +114,7 @@ void Director::plan(const World& w, Drone& d) {
     if (have_map) {
       plan::SketchRequest req;
       req.motion = motion;
-      const plan::PlanInputs in{*w.map, *w.tags, *w.scene};
+      const plan::PlanInputs in{*w.map, overlay_, *w.scene};
       plan::Path sk = planner_.plan_sketch(in, d.sketch, req);
       if (sk.found()) {
         // A lead-in path from where the drone is to where the sketch path starts (paper fig. 5).
@@ -236,6 +237,7 @@ void Director::follow(const World& w, Drone& d, double dt) {
   } else {
     ref.position = d.hold;
   }
+  if (d.dodge) ref = control::Reference{*d.dodge};  // safety first: out of a hazard's way, then stop
   d.out.goal = ref.position;
   d.out.goal_velocity = ref.velocity;
   orient(d, d.state.position);

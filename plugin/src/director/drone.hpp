@@ -10,6 +10,7 @@
 #include "control/tracking_controller.hpp"
 #include "geometry/camera.hpp"
 #include "plan/path.hpp"
+#include "safety/hazards.hpp"
 #include "trajectory/follower.hpp"
 #include "trajectory/smoother.hpp"
 
@@ -72,6 +73,14 @@ struct DroneOutput {
   double planning_ms = 0, smoothing_ms = 0;  // spent this step
   int framing = -1;                    // slaves: library framing assigned by the coordinator
   int hard_conflicts = 0, soft_conflicts = 0;  // of the assignment, involving this drone
+  // Safety (docs/safety.md): per hazard kind the gap (m, centre to surface) at the tracked
+  // position, what the last-line filter and the predictions did this step.
+  safety::KindGaps gaps{};
+  bool filtered = false;      // the filter changed the controller's command
+  bool dodging = false;       // flying to a dodge point: a moving hazard is predicted at its goal
+  bool escaping = false;      // inside radius + margin of something: leaving along rising clearance
+  int threat_kind = -1;       // safety::HazardKind of the predicted threat, -1 none
+  double threat_time = 0;     // s to its predicted arrival within radius + margin + buffer
 };
 
 struct Drone {
@@ -99,6 +108,9 @@ struct Drone {
   // Slaves: framings whose plan failed, with the seconds before they may be tried again.
   std::map<int, double> excluded_framings;
   bool standing_by = false;  // slaves: the coordinator told it to wait out of everyone's way
+  // Safety: while set, the drone flies here instead of its goal (a predicted hazard there, or
+  // it is escaping from inside radius + margin).
+  std::optional<Vec3> dodge;
 };
 
 }  // namespace dronecine::director

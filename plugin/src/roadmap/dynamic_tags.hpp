@@ -62,6 +62,7 @@ class Tags {
     return !sphere_blocked_[e.sphere] ||
            segment_clear(obstacles, map.portals()[from].centre, map.portals()[e.to].centre, map.params().drone_radius);
   }
+  size_t flags_size() const { return flags_.size(); }
   int32_t blocked_nodes() const { return count(kBlocked); }
   int32_t unreachable_nodes() const { return count(kUnreachable); }
   int32_t blocked_spheres() const;

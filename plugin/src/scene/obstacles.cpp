@@ -116,6 +116,12 @@ std::optional<double> Shape::ray_entry(const Vec3& o, const Vec3& d) const {
   return std::nullopt;
 }
 
+Shape Shape::predicted(double t) const {
+  Shape s = *this;
+  s.centre += velocity * t;
+  return s;
+}
+
 geometry::Aabb Shape::bounds() const {
   geometry::Aabb b;
   switch (kind) {
@@ -139,6 +145,8 @@ void check_shape(const Shape& s) {
   if (!geometry::finite(s.centre))
     fail(Status::InvalidArgument, "obstacle centre is not finite (", s.centre.x(), ", ", s.centre.y(), ", ", s.centre.z(), ")");
   if (!std::isfinite(s.yaw)) fail(Status::InvalidArgument, "obstacle yaw is not finite: ", s.yaw);
+  if (!geometry::finite(s.velocity))
+    fail(Status::InvalidArgument, "obstacle velocity is not finite (", s.velocity.x(), ", ", s.velocity.y(), ", ", s.velocity.z(), ")");
   switch (s.kind) {
     case ShapeKind::Sphere:
       if (!(s.radius > 0 && std::isfinite(s.radius))) fail(Status::InvalidArgument, "sphere radius must be > 0, got ", s.radius);
@@ -163,10 +171,11 @@ ObstacleId ObstacleSet::add(const Shape& shape) {
   return slots_.add(shape);
 }
 
-void ObstacleSet::move(ObstacleId id, const Vec3& centre, double yaw) {
+void ObstacleSet::set_pose(ObstacleId id, const Vec3& centre, double yaw, const Vec3& velocity) {
   Shape moved = slots_.get(id);
   moved.centre = centre;
   moved.yaw = yaw;
+  moved.velocity = velocity;
   check_shape(moved);
   slots_.get(id) = moved;
   ++version_;

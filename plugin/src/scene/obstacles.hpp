@@ -21,7 +21,10 @@ struct Shape {
   Vec3 half_extents = Vec3::Constant(0.5);  // box
   double half_height = 0.5;            // capsule, along Z
   double yaw = 0.0;                    // box, radians about Z
+  Vec3 velocity = Vec3::Zero();        // m/s, world frame: what the director predicts with
 
+  // The same shape moved on by its velocity for t seconds (constant-velocity prediction).
+  Shape predicted(double t) const;
   // Signed distance from p (negative inside).
   double signed_distance(const Vec3& p) const;
   // Closest surface point to p.
@@ -39,7 +42,8 @@ using ObstacleId = common::SlotId;
 class ObstacleSet {
  public:
   ObstacleId add(const Shape& s);
-  void move(ObstacleId id, const Vec3& centre, double yaw);
+  // New pose and velocity (m/s, world frame); shape and size stay.
+  void set_pose(ObstacleId id, const Vec3& centre, double yaw, const Vec3& velocity);
   void remove(ObstacleId id);
   const Shape& get(ObstacleId id) const { return slots_.get(id); }
   // Live obstacle by 1-based slot index (as reported by queries); no generation check.

@@ -1,0 +1,211 @@
+// `dronecine-host stress`: randomized safety episodes on the shipped studio. Each episode has
+// 1-4 drones, two actors on random waypoint paths (walks, runs, sudden turns), 1-3 obstacles
+// crossing at random times, headings and speeds up to the drones' maximum speed, random
+// framings and master switches. It prints and writes per-episode minimum clearances and
+// violations (docs/safety.md); episodes with an obstacle at least as fast as a drone can fly
+// are counted separately and named. Exit status 3 when a drone was inside its radius in any
+// other episode.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "run_loop.hpp"
+#include "safety_report.hpp"
+
+namespace host {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StressOptions {
+  int episodes = 30;
+  int seed = 1;
+  double duration = 8.0;
+  std::string output = "stress.json";
+  std::string samples = "samples";
+};
+
+struct Rng {
+  std::mt19937 g;
+  explicit Rng(uint32_t seed) : g(seed) {}
+  double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); }
+  int pick(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
+};
+
+// Studio floor area the actors and drones use (the room is 14 x 12 m with a stage).
+constexpr double kXLo = 1.5, kXHi = 12.5, kYLo = 1.5, kYHi = 10.5;
+
+nlohmann::json actor_path(Rng& r, double duration) {
+  nlohmann::json wps = nlohmann::json::array();
+  double x = r.uni(4, 10), y = r.uni(4, 8), t = 0;
+  wps.push_back({{"p", {x, y, 1.6}}, {"t", 0.0}});
+  while (t < duration) {
+    // Walks (0.5-1.4 m/s) and runs (up to 3 m/s); each waypoint is a sudden turn.
+    const double speed = r.uni(0, 1) < 0.3 ? r.uni(2.0, 3.0) : r.uni(0.5, 1.4);
+    const double len = r.uni(1.0, 4.0), heading = r.uni(-M_PI, M_PI);
+    x = std::clamp(x + len * std::cos(heading), 3.0, 11.0);
+    y = std::clamp(y + len * std::sin(heading), 3.5, 9.0);
+    t += std::max(0.3, len / speed);
+    wps.push_back({{"p", {x, y, 1.6}}, {"t", t}});
+  }
+  return {{"waypoints", wps}};
+}
+
+// An obstacle that waits out of the room, then crosses through `through` at `speed`.
+nlohmann::json crossing(Rng& r, const dc_vec3& through, double speed, double t_cross) {
+  const double heading = r.uni(-M_PI, M_PI), run_in = 7.0;
+  const double cx = std::cos(heading), cy = std::sin(heading);
+  const double z = r.uni(0.6, 1.6);
+  const dc_vec3 a{through.x - cx * run_in, through.y - cy * run_in, z}, b{through.x + cx * run_in, through.y + cy * run_in, z};
+  const double t0 = std::max(0.0, t_cross - run_in / speed);
+  nlohmann::json o;
+  const int kind = r.pick(0, 2);
+  if (kind == 0) o = {{"shape", "sphere"}, {"radius", r.uni(0.2, 0.5)}};
+  if (kind == 1) o = {{"shape", "capsule"}, {"radius", r.uni(0.2, 0.4)}, {"half_height", r.uni(0.3, 0.7)}};
+  if (kind == 2) o = {{"shape", "box"}, {"half_extents", {r.uni(0.2, 0.5), r.uni(0.2, 0.5), r.uni(0.2, 0.6)}}, {"yaw", heading}};
+  o["waypoints"] = {{{"p", {a.x, a.y, a.z}}, {"t", 0.0}}, {{"p", {a.x, a.y, a.z}}, {"t", t0 + 1e-3}},
+                    {{"p", {b.x, b.y, b.z}}, {"speed", speed}}};
+  o["speed"] = speed;  // for the episode's record; the scenario loader ignores it
+  return o;
+}
+
+struct Episode {
+  nlohmann::json doc;
+  double fastest_obstacle = 0, slowest_drone = 1e9;
+};
+
+Episode make_episode(const Context& probe, Rng& r, const StressOptions& opt, const std::string& scene, const std::string& cache) {
+  Episode e;
+  auto& d = e.doc;
+  d["name"] = "stress";
+  d["seed"] = r.pick(1, 1 << 20);
+  d["scene"] = {{"file", scene}, {"floor_z", 0.0}, {"ceiling_z", 4.0}};
+  d["roadmap"] = {{"seed", 1}, {"drone_radius", 0.35}, {"cache", cache}};
+  d["duration"] = opt.duration;
+  d["dt"] = 1.0 / 30;
+  d["framings"] = opt.samples + "/framings.json";
+  d["targets"] = {actor_path(r, opt.duration), actor_path(r, opt.duration)};
+  d["targets"][0]["name"] = "A";
+  d["targets"][1]["name"] = "B";
+  const int n = r.pick(1, 4);
+  std::vector<dc_vec3> starts;
+  for (int tries = 0; static_cast<int>(starts.size()) < n && tries < 2000; ++tries) {
+    const dc_vec3 p{r.uni(kXLo, kXHi), r.uni(kYLo, kYHi), r.uni(1.2, 2.6)};
+    double c = 0;
+    probe.check(dc_scene_clearance(probe.get(), p, &c, nullptr), "dc_scene_clearance");
+    bool apart = c > 0.9;
+    for (const auto& q : starts) apart &= std::hypot(p.x - q.x, p.y - q.y) > 1.8;
+    if (apart) starts.push_back(p);
+  }
+  d["drones"] = nlohmann::json::array();
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const double vmax = r.uni(1.2, 2.5);
+    e.slowest_drone = std::min(e.slowest_drone, vmax);
+    d["drones"].push_back({{"name", "d" + std::to_string(i)}, {"role", i == 0 ? "master" : "slave"},
+                           {"start", {starts[i].x, starts[i].y, starts[i].z}}, {"yaw_deg", r.uni(-180, 180)},
+                           {"tilt_deg", {-30, 10}}, {"max_speed", vmax}, {"max_acceleration", 1.0}, {"safety_distance", 1.2}});
+  }
+  nlohmann::json timeline = nlohmann::json::array();
+  for (double t = 0; t < opt.duration - 1; t += r.uni(2.0, 5.0))
+    timeline.push_back({{"t", t}, {"drone", "d0"},
+                        {"framing", {{"targets", {"A", "B"}}, {"phi", r.uni(-0.2, 0.5)}, {"theta", r.uni(-0.9, 0.9)}}}});
+  if (starts.size() > 1)
+    for (double t = r.uni(2, 6); t < opt.duration - 1; t += r.uni(3, 6))
+      timeline.push_back({{"t", t}, {"make_master", "d" + std::to_string(r.pick(0, static_cast<int>(starts.size()) - 1))}});
+  d["timeline"] = timeline;
+  d["obstacles"] = nlohmann::json::array();
+  const int m = r.pick(1, 3);
+  for (int k = 0; k < m; ++k) {
+    const dc_vec3 aim = starts[r.pick(0, static_cast<int>(starts.size()) - 1)];
+    const dc_vec3 through{aim.x + r.uni(-1, 1), aim.y + r.uni(-1, 1), aim.z};
+    const double speed = r.uni(0.3, 1.0) * e.slowest_drone;
+    e.fastest_obstacle = std::max(e.fastest_obstacle, speed);
+    d["obstacles"].push_back(crossing(r, through, speed, r.uni(1.0, opt.duration - 2)));
+  }
+  return e;
+}
+
+int stress(StressOptions opt) {
+  opt.samples = fs::absolute(opt.samples).lexically_normal().string();
+  const std::string scene = opt.samples + "/scenes/studio.obj";
+  const fs::path cache_dir = fs::temp_directory_path() / "dronecine_stress";
+  fs::create_directories(cache_dir);
+  const std::string cache = (cache_dir / "studio.dcrm").string();
+  Scenario probe_sc;
+  probe_sc.path = opt.samples + "/scenarios/stress";
+  probe_sc.directory = opt.samples + "/scenarios";
+  probe_sc.doc = {{"scene", {{"file", scene}, {"floor_z", 0.0}, {"ceiling_z", 4.0}}}};
+  Context probe;
+  load_scenario_scene(probe, probe_sc);
+  std::ofstream out(opt.output);
+  if (!out) throw HostError("cannot write '" + opt.output + "'");
+  nlohmann::json episodes = nlohmann::json::array();
+  int contact = 0, contact_fast = 0, fast = 0, margin_eps = 0;
+  double worst = INFINITY;
+  std::vector<int> named;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < opt.episodes; ++i) {
+    Rng r(static_cast<uint32_t>(opt.seed) * 7919u + static_cast<uint32_t>(i));
+    Episode e = make_episode(probe, r, opt, scene, cache);
+    Scenario sc = probe_sc;
+    sc.doc = e.doc;
+    Context ctx;
+    ScenarioRun run(ctx, sc, true);
+    while (!run.finished()) run.tick();
+    dc_safety_settings ss = dc_default_safety_settings();
+    ctx.check(dc_safety_get(ctx.get(), &ss), "dc_safety_get");
+    double ep_min = INFINITY;
+    int ep_contact = 0, ep_margin = 0;
+    nlohmann::json per = nlohmann::json::array();
+    for (const auto& d : run.drones()) {
+      const SafetyTally t = tally_safety(d, ss.margin);
+      ep_min = std::min(ep_min, t.min_clearance() - t.radius);
+      ep_contact += t.contact_ticks();
+      for (const auto& k : t.kind) ep_margin = std::max(ep_margin, k.under_margin);
+      per.push_back({{"name", d.name}, {"safety", safety_json(t)}});
+    }
+    // At the drone's own speed limit an obstacle may out-run its escape: counted apart.
+    const bool at_speed = e.fastest_obstacle >= 0.95 * e.slowest_drone;
+    fast += at_speed;
+    (at_speed ? contact_fast : contact) += ep_contact > 0;
+    if (ep_contact > 0) named.push_back(i);
+    margin_eps += ep_margin > 0;
+    worst = std::min(worst, ep_min);
+    std::printf("episode %4d: %zu drones, %zu obstacles (fastest %.2f m/s, slowest drone %.2f m/s)%s: min clearance beyond radius %+.3f m, %d contact ticks, %d ticks inside margin\n",
+                i, run.drones().size(), e.doc["obstacles"].size(), e.fastest_obstacle, e.slowest_drone,
+                at_speed ? " [obstacle at drone speed]" : "", ep_min, ep_contact, ep_margin);
+    std::fflush(stdout);
+    episodes.push_back({{"episode", i}, {"drones", run.drones().size()}, {"obstacles", e.doc["obstacles"].size()},
+                        {"fastest_obstacle_mps", e.fastest_obstacle}, {"slowest_drone_mps", e.slowest_drone},
+                        {"obstacle_at_drone_speed", at_speed}, {"min_clearance_beyond_radius_m", ep_min},
+                        {"contact_ticks", ep_contact}, {"ticks_inside_margin", ep_margin}, {"per_drone", per}});
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json summary = {{"episodes", opt.episodes}, {"seed", opt.seed}, {"duration_s", opt.duration},
+                                  {"episodes_with_contact", contact}, {"obstacle_at_drone_speed_episodes", fast},
+                                  {"contact_at_drone_speed", contact_fast}, {"episodes_inside_margin", margin_eps},
+                                  {"min_clearance_beyond_radius_m", worst}, {"contact_episodes", named}, {"seconds", secs}};
+  out << nlohmann::json{{"summary", summary}, {"episodes", episodes}}.dump(1) << "\n";
+  std::printf("stress: %d episodes (seed %d) in %.0f s: %d with a drone inside its radius, %d inside radius + margin, "
+              "min clearance beyond radius %+.3f m; %d with an obstacle at drone speed (%d of them with contact)\n",
+              opt.episodes, opt.seed, secs, contact, margin_eps, worst, fast, contact_fast);
+  for (int i : named) std::printf("  contact in episode %d\n", i);
+  std::printf("wrote %s\n", opt.output.c_str());
+  return contact > 0 ? kExitContact : 0;
+}
+
+const Register reg{{"stress", "Randomized safety episodes: moving obstacles, actors, 1-4 drones; per-episode clearances",
+                    [](CLI::App& app) {
+                      auto o = std::make_shared<StressOptions>();
+                      app.add_option("--episodes", o->episodes, "episodes to run")->capture_default_str()->check(CLI::Range(1, 1000000));
+                      app.add_option("--seed", o->seed, "seed of the episode generator")->capture_default_str();
+                      app.add_option("--duration", o->duration, "seconds per episode")->capture_default_str()->check(CLI::Range(2.0, 120.0));
+                      app.add_option("-o,--output", o->output, "per-episode JSON file")->capture_default_str();
+                      app.add_option("--samples", o->samples, "the samples folder (scenes, framings)")->capture_default_str();
+                      return [o] { return stress(*o); };
+                    }}};
+
+}  // namespace
+}  // namespace host

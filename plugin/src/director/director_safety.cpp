@@ -1,0 +1,110 @@
+// The director's safety layer (docs/safety.md): what each drone must keep clear of, the
+// predictions that move its goal out of a moving hazard's way before clearance drops, escape
+// from inside radius + margin, and the last-line filter on every command that leaves dc_step.
+#include <cmath>
+#include <limits>
+
+#include "director/director.hpp"
+#include "safety/prediction.hpp"
+#include "safety/safety_filter.hpp"
+
+namespace dronecine::director {
+
+namespace {
+
+// The prediction acts at radius + margin + this (m): the dodge starts while there is still
+// room to brake, not when the margin is already being eaten.
+constexpr double kDodgeBuffer = 0.25;
+// A dodge ends when its goal is predicted clear by this much more (m), so a hazard hovering at
+// the threshold does not toggle it every frame.
+constexpr double kDodgeHysteresis = 0.1;
+// The filter's second static nearest point is taken this far ahead along the velocity (s).
+constexpr double kLookahead = 0.5;
+
+}  // namespace
+
+void Director::set_safety_settings(const safety::SafetySettings& s) {
+  safety::validate(s);
+  safety_ = s;
+}
+
+safety::Surroundings Director::surroundings_of(const World& w, const Drone& self) const {
+  safety::Surroundings env;
+  env.scene = w.scene;
+  if (w.scene) env.floor_z = w.scene->floor_z();
+  if (w.tags) env.regions = w.tags->regions();
+  drones_.for_each([&](Id id, const Drone& o) {
+    if (&o == &self) return;
+    env.drones.push_back({o.state.position, o.state.velocity, o.spec.radius, id.index});
+  });
+  targets_.for_each([&](Id id, const Target& t) { env.targets.push_back({t.position, t.velocity, 0, id.index}); });
+  return env;
+}
+
+void Director::guard(const safety::Surroundings& env, Drone& d) {
+  const Vec3 p = d.state.position;
+  const double r = d.spec.radius, need_now = r + safety_.margin, need_soon = need_now + kDodgeBuffer;
+  d.out.escaping = d.out.dodging = false;
+  d.out.threat_kind = -1;
+  d.out.threat_time = 0;
+  // Inside radius + margin of anything: leave along rising clearance, sideways off a moving
+  // hazard's line (never towards it), before anything else.
+  const auto close = safety::hazards_at(env, p, p, need_now, safety_);
+  if (!close.empty()) {
+    const auto nearest = *std::min_element(close.begin(), close.end(), [](const auto& a, const auto& b) { return a.gap < b.gap; });
+    std::optional<Vec3> out;
+    if (nearest.kind == safety::HazardKind::Obstacle || nearest.kind == safety::HazardKind::Drone)
+      out = safety::escape_point(env, p, {nearest.kind, nearest.index, 0, nearest.gap}, safety_.horizon, need_soon, need_now);
+    if (!out) out = p + nearest.normal * (need_soon - nearest.gap);
+    d.dodge = out;
+    if (d.mode == Mode::Idle) d.hold = *out;  // holding: stay where it escaped to
+    d.out.escaping = true;
+    d.out.threat_kind = static_cast<int>(nearest.kind);
+    return;
+  }
+  // A moving hazard predicted at the goal within the horizon: dodge before it arrives.
+  const bool has_goal = d.mode == Mode::Idle || d.mode == Mode::Framing;
+  const Vec3 goal = d.mode == Mode::Framing ? d.out.viewpoint : d.hold;
+  const auto threat = has_goal ? safety::predict_threat(env, goal, safety_.horizon, need_soon) : std::nullopt;
+  if (threat) {
+    d.out.threat_kind = static_cast<int>(threat->kind);
+    d.out.threat_time = threat->time;
+    const bool keep = d.dodge && safety::predicted_gap(env, *d.dodge, safety_.horizon) >= need_soon;
+    if (!keep) {
+      auto q = safety::escape_point(env, goal, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
+      // No dodge point near the goal: stay clear from where the drone is.
+      if (!q) q = safety::escape_point(env, p, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
+      if (q) d.dodge = q;
+    }
+    d.out.dodging = d.dodge.has_value();
+    return;
+  }
+  if (d.dodge && safety::predicted_gap(env, goal, safety_.horizon) >= need_soon + kDodgeHysteresis) {
+    // The way is clear again: back to the shot, on a fresh plan from where the drone is.
+    d.dodge.reset();
+    if (d.mode == Mode::Framing || d.mode == Mode::Sketch) d.needs_plan = true;
+  }
+  d.out.dodging = d.dodge.has_value();
+}
+
+void Director::filter_command(const safety::Surroundings& env, Drone& d, double dt) {
+  const Vec3 p = d.state.position, v = d.state.velocity;
+  const auto hazards = safety::hazards_at(env, p, p + v * kLookahead, std::numeric_limits<double>::infinity(), safety_);
+  d.out.gaps = safety::min_gaps(hazards);
+  d.out.filtered = false;
+  if (!safety_.filter) return;
+  control::Command wanted;
+  wanted.roll = d.out.command.roll;
+  wanted.pitch = d.out.command.pitch;
+  wanted.vertical_speed = d.out.command.vertical_speed;
+  wanted.yaw_rate = d.out.command.yaw_rate;
+  wanted.gimbal_tilt = d.out.command.tilt;
+  const auto res = safety::filter_command({p, v, d.state.yaw}, wanted, d.controller->settings().model, dt, d.spec.radius,
+                                          hazards, safety_);
+  d.out.filtered = res.changed;
+  d.out.command.roll = res.command.roll;
+  d.out.command.pitch = res.command.pitch;
+  d.out.command.vertical_speed = res.command.vertical_speed;
+}
+
+}  // namespace dronecine::director

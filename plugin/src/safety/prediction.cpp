@@ -1,0 +1,136 @@
+#include "safety/prediction.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "scene/scene.hpp"
+
+namespace dronecine::safety {
+
+namespace {
+
+// Prediction samples: 0.05 s is 5 cm at 1 m/s, finer than the margin it protects.
+constexpr double kPredictionStep = 0.05;
+// Hazards slower than this (m/s) are still: their sweep is their shape.
+constexpr double kStill = 0.05;
+// Sideways search: steps (m) and reach (m) of the escape search.
+constexpr double kEscapeStep = 0.1;
+constexpr double kEscapeReach = 6.0;
+
+template <typename F>
+void for_each_moving(const Surroundings& s, F&& f) {
+  if (s.scene)
+    s.scene->obstacles().for_each([&](int32_t index, const scene::Shape& shape) {
+      f(HazardKind::Obstacle, index, shape.centre, shape.velocity,
+        [&shape](const Vec3& p, double t) { return shape.predicted(t).signed_distance(p); });
+    });
+  for (const Mover& m : s.drones)
+    f(HazardKind::Drone, m.index, m.position, m.velocity,
+      [&m](const Vec3& p, double t) { return (p - (m.position + m.velocity * t)).norm() - m.radius; });
+}
+
+bool statically_free(const Surroundings& s, const Vec3& p, double static_need) {
+  if (!s.scene) return true;
+  if (!s.scene->bounds().contains(p, static_need)) return false;
+  if (s.scene->static_clearance(p) < static_need) return false;
+  for (const auto& r : s.regions) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& pl : r.planes) best = std::max(best, pl.normal.dot(p) - pl.offset);
+    if (best < static_need) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<Threat> predict_threat(const Surroundings& s, const Vec3& p, double horizon, double need) {
+  std::optional<Threat> first;
+  for_each_moving(s, [&](HazardKind kind, int32_t index, const Vec3&, const Vec3&, const auto& gap_at) {
+    double smallest = std::numeric_limits<double>::infinity();
+    double when = -1;
+    for (double t = 0; t <= horizon + 1e-9; t += kPredictionStep) {
+      const double g = gap_at(p, t);
+      smallest = std::min(smallest, g);
+      if (g < need && when < 0) when = t;
+    }
+    if (when >= 0 && (!first || when < first->time)) first = Threat{kind, index, when, smallest};
+  });
+  return first;
+}
+
+double predicted_gap(const Surroundings& s, const Vec3& p, double horizon) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for_each_moving(s, [&](HazardKind, int32_t, const Vec3&, const Vec3&, const auto& gap_at) {
+    for (double t = 0; t <= horizon + 1e-9; t += kPredictionStep) smallest = std::min(smallest, gap_at(p, t));
+  });
+  return smallest;
+}
+
+std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Threat& threat, double horizon, double need,
+                                 double static_need) {
+  // The threat's centre and velocity.
+  Vec3 centre = p, velocity = Vec3::Zero();
+  for_each_moving(s, [&](HazardKind kind, int32_t index, const Vec3& c, const Vec3& v, const auto&) {
+    if (kind == threat.kind && index == threat.index) centre = c, velocity = v;
+  });
+  std::vector<Vec3> directions;
+  const Vec3 away = p - centre;
+  if (velocity.norm() > kStill) {
+    // Off its line of motion: perpendicular to the velocity, on the side p already is; on the
+    // line itself both horizontal sides are tried.
+    const Vec3 w = velocity.normalized();
+    Vec3 lateral = away - away.dot(w) * w;
+    Vec3 side = w.cross(Vec3::UnitZ());
+    if (side.norm() < 1e-6) side = Vec3::UnitX();  // vertical motion: any horizontal side
+    side.normalize();
+    if (lateral.norm() > 0.02) {
+      directions.push_back(lateral.normalized());
+    } else {
+      directions.push_back(side);
+      directions.push_back(-side);
+    }
+    directions.push_back(Vec3::UnitZ());
+  } else {
+    if (away.norm() > 1e-6) directions.push_back(away.normalized());
+    Vec3 flat(away.x(), away.y(), 0);
+    if (flat.norm() > 1e-6) directions.push_back(flat.normalized());
+    directions.push_back(Vec3::UnitZ());
+  }
+  for (double dist = kEscapeStep; dist <= kEscapeReach + 1e-9; dist += kEscapeStep)
+    for (const Vec3& dir : directions) {
+      const Vec3 q = p + dir * dist;
+      if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need) return q;
+    }
+  return std::nullopt;
+}
+
+std::vector<roadmap::ConvexRegion> swept_regions(const Surroundings& s, double horizon, double grow) {
+  std::vector<roadmap::ConvexRegion> out;
+  if (!s.scene) return out;
+  s.scene->obstacles().for_each([&](int32_t, const scene::Shape& shape) {
+    const Vec3 v = shape.velocity;
+    const Vec3 vh(v.x(), v.y(), 0);
+    if (v.norm() < kStill) return;
+    // A box along the horizontal motion enclosing the shape's bounds at both ends.
+    const Vec3 ax = vh.norm() > 1e-6 ? Vec3(vh.normalized()) : Vec3::UnitX();
+    const Vec3 ay = Vec3::UnitZ().cross(ax);
+    geometry::Aabb b0 = shape.bounds(), b1 = shape.predicted(horizon).bounds();
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (const auto* b : {&b0, &b1})
+      for (int i = 0; i < 8; ++i) {
+        const Vec3 c(i & 1 ? b->max.x() : b->min.x(), i & 2 ? b->max.y() : b->min.y(), i & 4 ? b->max.z() : b->min.z());
+        const double k[3] = {c.dot(ax), c.dot(ay), c.z()};
+        for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], k[a]), hi[a] = std::max(hi[a], k[a]);
+      }
+    roadmap::ConvexRegion r;
+    const Vec3 axes[3] = {ax, ay, Vec3::UnitZ()};
+    for (int a = 0; a < 3; ++a) {
+      r.planes.push_back({axes[a], hi[a] + grow});
+      r.planes.push_back({-axes[a], -(lo[a] - grow)});
+    }
+    out.push_back(std::move(r));
+  });
+  return out;
+}
+
+}  // namespace dronecine::safety

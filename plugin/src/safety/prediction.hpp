@@ -1,0 +1,37 @@
+#pragma once
+// Constant-velocity prediction of everything that moves (obstacles, other drones) over the
+// safety horizon, and where a drone goes to get out of the way: sideways off a moving hazard's
+// line, or up the clearance gradient of a still one (never towards the hazard).
+#include <optional>
+#include <vector>
+
+#include "safety/hazards.hpp"
+
+namespace dronecine::safety {
+
+struct Threat {
+  HazardKind kind = HazardKind::Obstacle;
+  int32_t index = -1;
+  double time = 0;   // s from now to the first predicted gap below the need
+  double gap = 0;    // m, the smallest predicted gap over the horizon
+};
+
+// The first moving hazard (obstacle or drone) predicted within `need` metres (surface to the
+// point) of a point standing at p over [0, horizon]; nullopt when none.
+std::optional<Threat> predict_threat(const Surroundings& s, const Vec3& p, double horizon, double need);
+
+// Smallest gap over [0, horizon] between p and every moving hazard, predicted.
+double predicted_gap(const Surroundings& s, const Vec3& p, double horizon);
+
+// A point near p where, over the horizon, no moving hazard comes within `need` and the static
+// scene and bounds leave `static_need`: p moved sideways off the threat's line of motion (on
+// the side p is on) or, for a still hazard, along the clearance gradient. nullopt: none found
+// within reach.
+std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Threat& threat, double horizon, double need,
+                                 double static_need);
+
+// Convex regions (oriented boxes) swept by each moving obstacle over the horizon, grown by
+// `grow` metres: the planner keeps paths out of where obstacles will be, not only where they are.
+std::vector<roadmap::ConvexRegion> swept_regions(const Surroundings& s, double horizon, double grow);
+
+}  // namespace dronecine::safety

@@ -1,0 +1,179 @@
+#include "safety/safety_filter.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace dronecine::safety {
+
+namespace {
+
+constexpr double kGravity = 9.80665;
+// A violated condition asks the drone to open the gap at this rate per metre of intrusion
+// (1/s): about one autopilot response time per 10 cm, fast without a jolt.
+constexpr double kRecoveryRate = 2.0;
+// Conditions met to within this (m/s) count as met: below the navdata's velocity resolution.
+constexpr double kFeasibilityTol = 1e-9;
+// Only the most binding conditions enter the exact solver (3 variables: at most 3 are active
+// at the optimum, the rest are checked).
+constexpr size_t kMaxConditions = 10;
+
+Vec3 right_of(double yaw) { return {std::cos(yaw), std::sin(yaw), 0}; }
+Vec3 forward_of(double yaw) { return {-std::sin(yaw), std::cos(yaw), 0}; }
+
+struct Row {
+  Vec3 g;
+  double b;
+};
+
+bool feasible(const std::vector<Row>& rows, const Vec3& u) {
+  for (const Row& r : rows)
+    if (r.g.dot(u) < r.b - kFeasibilityTol) return false;
+  return true;
+}
+
+// Exact least-squares projection of u0 onto {u : g_i . u >= b_i} in R^3: the optimum is the
+// projection onto the affine hull of at most 3 active rows, so every such set is tried and the
+// nearest feasible candidate wins. nullopt when the set is empty.
+std::optional<Vec3> project(const std::vector<Row>& rows, const Vec3& u0) {
+  if (feasible(rows, u0)) return u0;
+  std::optional<Vec3> best;
+  double best_d = INFINITY;
+  const size_t n = rows.size();
+  const auto consider = [&](const std::vector<size_t>& idx) {
+    const int k = static_cast<int>(idx.size());
+    Eigen::MatrixXd A(k, 3);
+    Eigen::VectorXd b(k);
+    for (int i = 0; i < k; ++i) {
+      A.row(i) = rows[idx[i]].g.transpose();
+      b[i] = rows[idx[i]].b;
+    }
+    const Eigen::MatrixXd AAt = A * A.transpose();
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(AAt);
+    if (lu.rank() < k) return;
+    const Eigen::VectorXd lambda = lu.solve(b - A * u0);
+    const Vec3 u = u0 + A.transpose() * lambda;
+    const double d = (u - u0).squaredNorm();
+    if (d < best_d && feasible(rows, u)) best_d = d, best = u;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    consider({i});
+    for (size_t j = i + 1; j < n; ++j) {
+      consider({i, j});
+      for (size_t l = j + 1; l < n; ++l) consider({i, j, l});
+    }
+  }
+  return best;
+}
+
+// The drone's limits in u: body roll and pitch fractions and the vertical fraction in [-1, 1].
+std::vector<Row> limit_rows(double yaw) {
+  const Vec3 r = right_of(yaw), f = forward_of(yaw), z = Vec3::UnitZ();
+  return {{r, -1}, {-r, -1}, {f, -1}, {-f, -1}, {z, -1}, {-z, -1}};
+}
+
+}  // namespace
+
+double allowed_closing_speed(double room, double tau, double a) {
+  if (room <= 0) return kRecoveryRate * room;
+  return a * (-tau + std::sqrt(tau * tau + 2 * room / a));
+}
+
+Vec3 command_vector(const control::Command& c, double yaw) {
+  // The controller's world-frame u: roll along the camera's right, pitch (nose up) backwards.
+  Vec3 u = c.roll * right_of(yaw) - c.pitch * forward_of(yaw);
+  u.z() = c.vertical_speed;
+  return u;
+}
+
+control::Command with_vector(control::Command c, const Vec3& u, double yaw) {
+  const Vec3 h(u.x(), u.y(), 0);
+  c.roll = std::clamp(h.dot(right_of(yaw)), -1.0, 1.0);
+  c.pitch = std::clamp(-h.dot(forward_of(yaw)), -1.0, 1.0);
+  c.vertical_speed = std::clamp(u.z(), -1.0, 1.0);
+  return c;
+}
+
+std::vector<Condition> conditions(const FilterState& x, const control::QuadrotorModel& m, double period, double radius,
+                                  const std::vector<Hazard>& hazards, const SafetySettings& s) {
+  // Velocity the command produces after the autopilot's response time T (design model of the
+  // controller: a_h = g max_tilt u_h - drag v_h, and vz relaxing to max_vz u_z with tau_z).
+  const double T = m.attitude_time_constant + period;
+  const double kz = std::min(1.0, T / m.vertical_time_constant);
+  const Vec3 B(kGravity * m.max_tilt * T, kGravity * m.max_tilt * T, m.max_vertical_speed * kz);
+  const Vec3 v0(x.velocity.x() * (1 - m.drag * T), x.velocity.y() * (1 - m.drag * T), x.velocity.z() * (1 - kz));
+  const double brake = s.brake_fraction * kGravity * std::tan(m.max_tilt);
+  std::vector<Condition> out;
+  for (const Hazard& h : hazards) {
+    // Closing speed now and after T; the gap shrinks by their mean over T before braking starts.
+    const double closing_now = -h.normal.dot(x.velocity - h.velocity);
+    const double room = h.gap - radius - s.margin - std::max(0.0, closing_now) * T / 2;
+    const double c_max = allowed_closing_speed(room, T / 2, brake);
+    // -n . (v0 + B u - w) <= c_max   <=>   (B n) . u >= -c_max - n . (v0 - w)
+    out.push_back({B.cwiseProduct(h.normal), -c_max - h.normal.dot(v0 - h.velocity)});
+  }
+  return out;
+}
+
+FilterResult filter_command(const FilterState& x, const control::Command& wanted, const control::QuadrotorModel& m,
+                            double period, double radius, const std::vector<Hazard>& hazards, const SafetySettings& s) {
+  FilterResult res;
+  res.command = wanted;
+  const Vec3 u0 = command_vector(wanted, x.yaw);
+  const auto all = conditions(x, m, period, radius, hazards, s);
+  res.conditions = static_cast<int>(all.size());
+  const auto excess = [&](const Vec3& u) {
+    double e = 0;
+    for (const auto& c : all) e = std::max(e, c.b - c.g.dot(u));
+    return e;
+  };
+  res.worst_before = excess(u0);
+  if (all.empty() || res.worst_before <= kFeasibilityTol) return res;
+  // The most binding conditions (largest excess at u0) go to the exact solver first; any other
+  // one the solution breaks is added and the solve repeated.
+  std::vector<size_t> order(all.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return all[a].b - all[a].g.dot(u0) > all[b].b - all[b].g.dot(u0);
+  });
+  std::vector<size_t> used(order.begin(), order.begin() + std::min(order.size(), kMaxConditions));
+  // Relaxed by `relax`, but never below what the controller's own command achieved.
+  const auto bound = [&](const Condition& c, double relax) { return std::min(c.b, std::max(c.b - relax, c.g.dot(u0))); };
+  const auto rows_at = [&](double relax) {
+    std::vector<Row> rows = limit_rows(x.yaw);
+    for (size_t i : used) rows.push_back({all[i].g, bound(all[i], relax)});
+    return rows;
+  };
+  const auto solve = [&]() -> Vec3 {
+    if (auto p = project(rows_at(0), u0)) return *p;
+    // Least uniform relaxation that a command within the limits can meet (bisection: the
+    // feasible set grows with the relaxation, and u0 meets it at worst_before).
+    double lo = 0, hi = res.worst_before;
+    Vec3 best = u0;
+    for (int it = 0; it < 30 && hi - lo > 1e-4; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (auto p = project(rows_at(mid), u0)) best = *p, hi = mid;
+      else lo = mid;
+    }
+    return best;
+  };
+  Vec3 sol = solve();
+  for (size_t round = 0; round < all.size() && used.size() < all.size(); ++round) {
+    bool added = false;
+    for (size_t i = 0; i < all.size(); ++i)
+      if (std::find(used.begin(), used.end(), i) == used.end() && all[i].g.dot(sol) < bound(all[i], res.worst_before) - kFeasibilityTol) {
+        used.push_back(i);
+        added = true;
+      }
+    if (!added) break;
+    sol = solve();
+  }
+  std::optional<Vec3> u = sol;
+  res.command = with_vector(wanted, *u, x.yaw);
+  res.changed = (*u - u0).norm() > 1e-12;
+  res.worst_excess = excess(command_vector(res.command, x.yaw));
+  return res;
+}
+
+}  // namespace dronecine::safety

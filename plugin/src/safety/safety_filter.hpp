@@ -1,0 +1,50 @@
+#pragma once
+// The last-line safety filter between the controller and the drone (docs/safety.md). It
+// changes the controller's command as little as possible (least squares in command units) so
+// that, for every hazard, the drone's closing speed after the autopilot's response time is one
+// it can still brake from before its clearance reaches radius + margin: a discrete
+// control-barrier-function condition on the braking distance. Where no command within the
+// drone's limits meets every condition, it meets them with the least uniform relaxation and
+// never makes any one condition worse than the controller's command did.
+#include <vector>
+
+#include "control/tracking_controller.hpp"
+#include "safety/hazards.hpp"
+
+namespace dronecine::safety {
+
+struct FilterState {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double yaw = 0;  // rad, dronecine convention (0 looks along +Y)
+};
+
+struct FilterResult {
+  control::Command command;
+  bool changed = false;       // the controller's command was modified
+  double worst_excess = 0;    // m/s: largest closing speed above a condition after filtering (0: all met)
+  double worst_before = 0;    // the same for the controller's command
+  int conditions = 0;         // hazards that gave a condition
+};
+
+// One condition per hazard: g . u >= b (u the world-frame command: horizontal tilt fractions and
+// vertical speed fraction). Exposed for tests and diagnostics.
+struct Condition {
+  Vec3 g;
+  double b;
+};
+std::vector<Condition> conditions(const FilterState& x, const control::QuadrotorModel& m, double period, double radius,
+                                  const std::vector<Hazard>& hazards, const SafetySettings& s);
+// Command <-> world-frame command vector u.
+Vec3 command_vector(const control::Command& c, double yaw);
+control::Command with_vector(control::Command c, const Vec3& u, double yaw);
+
+FilterResult filter_command(const FilterState& x, const control::Command& wanted, const control::QuadrotorModel& m,
+                            double period, double radius, const std::vector<Hazard>& hazards, const SafetySettings& s);
+
+// The distance the filter's brake needs from closing speed c (m/s) with reaction time tau (s)
+// and deceleration a (m/s^2): c tau + c^2 / (2 a). Its inverse is the closing speed allowed
+// with `room` metres left.
+double allowed_closing_speed(double room, double tau, double a);
+
+}  // namespace dronecine::safety

@@ -1,0 +1,94 @@
+// The crossing-capsule case of issue 12 as whole scenario runs: a person-sized capsule walks
+// at 1.1 m/s straight through the point the drone holds, and through the viewpoint a framing
+// drone films from. The drone must see it coming and never be inside its radius; the run's
+// safety tally (what report.json and the exit status come from) must say so.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "run_loop.hpp"
+#include "safety_report.hpp"
+
+using namespace host;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+Scenario sample(const std::string& name, const std::string& tag) {
+  Scenario sc = load_scenario(std::string(DC_SAMPLES_DIR) + "/scenarios/" + name);
+  const fs::path dir = fs::temp_directory_path() / ("dronecine_test_" + tag);
+  fs::create_directories(dir);
+  sc.doc["roadmap"]["cache"] = (dir / "roadmap.dcrm").string();
+  return sc;
+}
+
+struct Outcome {
+  double min_gap = INFINITY;  // m, drone centre to the capsule's surface, from the sim's truth
+  int dodging = 0;
+  SafetyTally tally;
+};
+
+Outcome fly(Scenario& sc) {
+  Context ctx;
+  ScenarioRun run(ctx, sc, true);
+  const auto& o = sc.doc["obstacles"][0];
+  const double r = o["radius"].get<double>(), hh = o["half_height"].get<double>();
+  const auto& w = o["waypoints"];
+  const double x0 = w[1]["p"][0], y = w[1]["p"][1], z = w[1]["p"][2], t0 = w[1]["t"], speed = w[2]["speed"];
+  const double x1 = w[2]["p"][0];
+  Outcome out;
+  while (!run.finished()) {
+    run.tick();
+    const double t = run.time();
+    const double cx = std::min(x1, x0 + std::max(0.0, t - t0) * speed);  // the capsule after this tick
+    const auto p = run.drones()[0].quad->state().position;
+    const double dz = std::clamp(p.z(), z - hh, z + hh);
+    out.min_gap = std::min(out.min_gap, std::sqrt((p.x() - cx) * (p.x() - cx) + (p.y() - y) * (p.y() - y) + (p.z() - dz) * (p.z() - dz)) - r);
+    out.dodging += (run.drones()[0].samples.back().out.safety_flags & DC_SAFETY_DODGING) != 0;
+  }
+  out.tally = tally_safety(run.drones()[0], 0.2);
+  return out;
+}
+
+}  // namespace
+
+TEST(SafetyScenario, CapsuleThroughTheHoldPointNeverTouches) {
+  Scenario sc = sample("crossing_capsule.json", "safety_hold");
+  const Outcome o = fly(sc);
+  const double radius = 0.35;
+  EXPECT_GT(o.dodging, 0) << "the capsule was seen coming";
+  EXPECT_GE(o.min_gap, radius) << "inside the drone's radius";
+  EXPECT_EQ(o.tally.contact_ticks(), 0);
+  EXPECT_GE(o.tally.kind[DC_HAZARD_OBSTACLE].min_clearance, radius);
+  EXPECT_LT(o.tally.kind[DC_HAZARD_OBSTACLE].min_clearance, 2.0) << "the capsule did come by";
+}
+
+TEST(SafetyScenario, CapsuleThroughTheFramingViewpointNeverTouches) {
+  // First find where the framing puts the drone, then send the capsule through that point.
+  Scenario probe = sample("crossing_capsule.json", "safety_frame");
+  probe.doc["timeline"] = {{{"t", 0.0}, {"drone", "master"},
+                            {"framing", {{"targets", {"A", "B"}}, {"phi", 0.2}, {"theta", 0.8}}}}};
+  probe.doc["duration"] = 0.1;
+  dc_vec3 vp{};
+  {
+    Context ctx;
+    ScenarioRun run(ctx, probe, true);
+    run.tick();
+    vp = run.drones()[0].samples.back().out.viewpoint;
+  }
+  Scenario sc = probe;
+  sc.doc["duration"] = 16.0;
+  sc.doc["drones"][0]["start"] = {vp.x, vp.y - 1.5, vp.z};
+  auto& w = sc.doc["obstacles"][0]["waypoints"];
+  const double zc = vp.z - 0.5;  // capsule top (zc + 0.9) above the viewpoint
+  w[0]["p"] = {1.5, vp.y, zc};
+  w[1]["p"] = {1.5, vp.y, zc};
+  w[1]["t"] = 6.0;  // the drone has arrived and holds the shot by then
+  w[2]["p"] = {12.5, vp.y, zc};
+  const Outcome o = fly(sc);
+  EXPECT_GT(o.dodging, 0);
+  EXPECT_GE(o.min_gap, 0.35);
+  EXPECT_EQ(o.tally.contact_ticks(), 0);
+}

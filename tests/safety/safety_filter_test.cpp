@@ -1,0 +1,205 @@
+// The last-line safety filter: it leaves a safe command alone, never makes any condition worse,
+// keeps the command within the drone's limits, and in closed loop with the autopilot's design
+// model (tilt lag, drag) stops a drone flown flat out at a wall or a moving obstacle outside
+// its radius.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "safety/prediction.hpp"
+#include "safety/safety_filter.hpp"
+
+namespace dronecine::safety {
+namespace {
+
+constexpr double kTol = 1e-7;
+
+double excess(const Condition& c, const Vec3& u) { return c.b - c.g.dot(u); }
+
+struct Random {
+  std::mt19937 rng;
+  explicit Random(int seed) : rng(seed) {}
+  double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+  Vec3 unit() {
+    Vec3 v(uni(-1, 1), uni(-1, 1), uni(-1, 1));
+    return v.norm() > 1e-3 ? Vec3(v.normalized()) : Vec3::UnitX();
+  }
+};
+
+std::vector<Hazard> random_hazards(Random& r, int n, double gap_lo, double gap_hi) {
+  std::vector<Hazard> hs;
+  for (int i = 0; i < n; ++i) {
+    Hazard h;
+    h.kind = static_cast<HazardKind>(i % kHazardKinds);
+    h.normal = r.unit();
+    h.gap = r.uni(gap_lo, gap_hi);
+    h.velocity = r.uni(0, 1) < 0.5 ? Vec3::Zero() : Vec3(r.unit() * r.uni(0, 2));
+    hs.push_back(h);
+  }
+  return hs;
+}
+
+control::Command random_command(Random& r) {
+  control::Command c;
+  c.roll = r.uni(-1, 1);
+  c.pitch = r.uni(-1, 1);
+  c.vertical_speed = r.uni(-1, 1);
+  c.yaw_rate = r.uni(-1, 1);
+  c.gimbal_tilt = r.uni(-0.5, 0.2);
+  return c;
+}
+
+class FilterProperties : public ::testing::TestWithParam<int> {};
+
+TEST_P(FilterProperties, NeverIncreasesAViolationAndStaysWithinLimits) {
+  Random r(GetParam());
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  for (int trial = 0; trial < 200; ++trial) {
+    FilterState x{Vec3(r.uni(-5, 5), r.uni(-5, 5), r.uni(0, 4)), r.unit() * r.uni(0, 3), r.uni(-3, 3)};
+    const auto hazards = random_hazards(r, 1 + trial % 7, -0.2, 2.0);
+    const auto wanted = random_command(r);
+    const auto res = filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
+    const auto conds = conditions(x, m, 1.0 / 30, 0.35, hazards, s);
+    const Vec3 u0 = command_vector(wanted, x.yaw), u1 = command_vector(res.command, x.yaw);
+    for (size_t i = 0; i < conds.size(); ++i)
+      ASSERT_LE(excess(conds[i], u1), std::max(0.0, excess(conds[i], u0)) + 1e-6)
+          << "condition " << i << " got worse, trial " << trial;
+    for (double v : {res.command.roll, res.command.pitch, res.command.vertical_speed}) {
+      ASSERT_LE(std::abs(v), 1.0 + kTol);
+    }
+    EXPECT_EQ(res.command.yaw_rate, wanted.yaw_rate) << "yaw and gimbal are not the filter's business";
+    EXPECT_EQ(res.command.gimbal_tilt, wanted.gimbal_tilt);
+    EXPECT_LE(res.worst_excess, res.worst_before + 1e-6);
+  }
+}
+
+TEST_P(FilterProperties, LeavesASafeCommandUnchanged) {
+  Random r(GetParam());
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    FilterState x{Vec3::Zero(), r.unit() * r.uni(0, 1), r.uni(-3, 3)};
+    const auto hazards = random_hazards(r, 4, 1.0, 6.0);
+    const auto wanted = random_command(r);
+    const auto conds = conditions(x, m, 1.0 / 30, 0.35, hazards, s);
+    const Vec3 u0 = command_vector(wanted, x.yaw);
+    bool safe = true;
+    for (const auto& c : conds) safe &= excess(c, u0) <= 0;
+    if (!safe) continue;
+    ++checked;
+    const auto res = filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
+    EXPECT_FALSE(res.changed);
+    EXPECT_EQ(res.command.roll, wanted.roll);
+    EXPECT_EQ(res.command.pitch, wanted.pitch);
+    EXPECT_EQ(res.command.vertical_speed, wanted.vertical_speed);
+  }
+  EXPECT_GT(checked, 20) << "the sweep must contain safe commands";
+}
+
+TEST_P(FilterProperties, ChangesTheCommandAsLittleAsPossible) {
+  // Against random feasible commands: none meets every condition closer to the wanted one.
+  Random r(GetParam());
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  for (int trial = 0; trial < 40; ++trial) {
+    FilterState x{Vec3::Zero(), r.unit() * r.uni(0, 2), 0};
+    const auto hazards = random_hazards(r, 3, 0.8, 2.0);
+    const auto wanted = random_command(r);
+    const auto res = filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
+    if (res.worst_excess > kTol) continue;  // relaxed solution: not a projection
+    const auto conds = conditions(x, m, 1.0 / 30, 0.35, hazards, s);
+    const Vec3 u0 = command_vector(wanted, 0), u1 = command_vector(res.command, 0);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec3 c(r.uni(-1, 1), r.uni(-1, 1), r.uni(-1, 1));
+      bool ok = true;
+      for (const auto& cd : conds) ok &= excess(cd, c) <= 0;
+      if (ok) ASSERT_GE((c - u0).norm(), (u1 - u0).norm() - 1e-6);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, FilterProperties, ::testing::Values(1, 2, 3, 4, 5));
+
+// The design model of the controller, integrated finely: tilt follows the command with the
+// attitude time constant, acceleration g tan(tilt) - drag v; vertical speed relaxes to its
+// command.
+struct ModelDrone {
+  control::QuadrotorModel m;
+  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), tilt = Vec3::Zero();
+  void advance(const control::Command& c, double dt) {
+    const Vec3 want(c.roll * m.max_tilt, -c.pitch * m.max_tilt, 0);  // yaw 0: right = +x, forward = +y
+    for (int k = 0; k < 10; ++k) {
+      const double h = dt / 10;
+      tilt += (want - tilt) * (h / m.attitude_time_constant);
+      Vec3 a(9.80665 * std::tan(tilt.x()) - m.drag * v.x(), 9.80665 * std::tan(tilt.y()) - m.drag * v.y(), 0);
+      a.z() = (c.vertical_speed * m.max_vertical_speed - v.z()) / m.vertical_time_constant;
+      v += a * h;
+      p += v * h;
+    }
+  }
+};
+
+control::Command full_ahead() {
+  control::Command c;
+  c.pitch = -1;  // nose down: accelerate along +y at yaw 0
+  return c;
+}
+
+TEST(FilterClosedLoop, StopsAFlatOutDroneBeforeAWall) {
+  const SafetySettings s;
+  for (double start_speed : {0.0, 1.0, 2.0, 3.0}) {
+    ModelDrone d;
+    d.v = Vec3(0, start_speed, 0);
+    const double wall_y = 6.0, radius = 0.35;
+    double min_gap = INFINITY;
+    for (int i = 0; i < 300; ++i) {
+      Hazard wall{HazardKind::Static, Vec3(0, -1, 0), wall_y - d.p.y(), Vec3::Zero(), -1};
+      const auto res = filter_command({d.p, d.v, 0}, full_ahead(), d.m, 1.0 / 30, radius, {wall}, s);
+      d.advance(res.command, 1.0 / 30);
+      min_gap = std::min(min_gap, wall_y - d.p.y());
+    }
+    EXPECT_GE(min_gap, radius) << "start speed " << start_speed;
+    EXPECT_GE(min_gap, radius + 0.5 * s.margin) << "most of the margin kept, start speed " << start_speed;
+    EXPECT_LE(min_gap, radius + s.margin + 0.5) << "and it does get close: the filter is not a wall of its own";
+  }
+}
+
+TEST(FilterClosedLoop, BacksAwayFromAnObstacleSlowerThanTheDrone) {
+  const SafetySettings s;
+  for (double speed : {0.5, 1.0, 1.5}) {
+    ModelDrone d;
+    d.p = Vec3(0, 5, 1.5);
+    Vec3 centre(0, 0, 1.5);
+    const double r_obs = 0.3, radius = 0.35;
+    double min_gap = INFINITY;
+    for (int i = 0; i < 150; ++i) {  // 5 s: the sphere comes straight at the hovering drone
+      centre.y() += speed / 30;
+      const Vec3 d_vec = d.p - centre;
+      Hazard h{HazardKind::Obstacle, d_vec.normalized(), d_vec.norm() - r_obs, Vec3(0, speed, 0), 1};
+      const auto res = filter_command({d.p, d.v, 0}, control::Command{}, d.m, 1.0 / 30, radius, {h}, s);
+      d.advance(res.command, 1.0 / 30);
+      min_gap = std::min(min_gap, (d.p - centre).norm() - r_obs);
+    }
+    EXPECT_GE(min_gap, radius) << "obstacle speed " << speed;
+  }
+}
+
+TEST(Prediction, EscapeGoesSidewaysOffAMovingObstaclesLineNeverTowardsIt) {
+  Surroundings env;  // no scene: only the moving drone-sized hazard
+  env.drones.push_back({Vec3(0, 0, 1.5), Vec3(1.1, 0, 0), 0.3, 7});
+  const Vec3 p(2.0, 0.05, 1.5);  // nearly on its line, ahead of it
+  const auto threat = predict_threat(env, p, 2.5, 0.8);
+  ASSERT_TRUE(threat.has_value());
+  EXPECT_EQ(threat->kind, HazardKind::Drone);
+  const auto q = escape_point(env, p, *threat, 2.5, 0.8, 0.55);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_NEAR(q->x(), p.x(), 1e-9) << "sideways, not along its motion";
+  EXPECT_GT(q->y(), p.y()) << "on the side the drone already is";
+  EXPECT_GE(predicted_gap(env, *q, 2.5), 0.8);
+}
+
+}  // namespace
+}  // namespace dronecine::safety
