@@ -25,6 +25,7 @@ struct StressOptions {
   double duration = 8.0;
   std::string output = "stress.json";
   std::string samples = "samples";
+  int only = -1;  // >= 0: run just this episode and write its scenario next to the output
 };
 
 struct Rng {
@@ -146,9 +147,10 @@ int stress(StressOptions opt) {
   double worst = INFINITY;
   std::vector<int> named;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < opt.episodes; ++i) {
+  for (int i = opt.only >= 0 ? opt.only : 0; i < (opt.only >= 0 ? opt.only + 1 : opt.episodes); ++i) {
     Rng r(static_cast<uint32_t>(opt.seed) * 7919u + static_cast<uint32_t>(i));
     Episode e = make_episode(probe, r, opt, scene, cache);
+    if (opt.only >= 0) std::ofstream(opt.output + ".scenario.json") << e.doc.dump(1) << "\n";
     Scenario sc = probe_sc;
     sc.doc = e.doc;
     Context ctx;
@@ -183,14 +185,15 @@ int stress(StressOptions opt) {
                         {"contact_ticks", ep_contact}, {"ticks_inside_margin", ep_margin}, {"per_drone", per}});
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const nlohmann::json summary = {{"episodes", opt.episodes}, {"seed", opt.seed}, {"duration_s", opt.duration},
+  const int ran = static_cast<int>(episodes.size());
+  const nlohmann::json summary = {{"episodes", ran}, {"seed", opt.seed}, {"duration_s", opt.duration},
                                   {"episodes_with_contact", contact}, {"obstacle_at_drone_speed_episodes", fast},
                                   {"contact_at_drone_speed", contact_fast}, {"episodes_inside_margin", margin_eps},
                                   {"min_clearance_beyond_radius_m", worst}, {"contact_episodes", named}, {"seconds", secs}};
   out << nlohmann::json{{"summary", summary}, {"episodes", episodes}}.dump(1) << "\n";
   std::printf("stress: %d episodes (seed %d) in %.0f s: %d with a drone inside its radius, %d inside radius + margin, "
               "min clearance beyond radius %+.3f m; %d with an obstacle at drone speed (%d of them with contact)\n",
-              opt.episodes, opt.seed, secs, contact, margin_eps, worst, fast, contact_fast);
+              ran, opt.seed, secs, contact, margin_eps, worst, fast, contact_fast);
   for (int i : named) std::printf("  contact in episode %d\n", i);
   std::printf("wrote %s\n", opt.output.c_str());
   return contact > 0 ? kExitContact : 0;
@@ -203,6 +206,7 @@ const Register reg{{"stress", "Randomized safety episodes: moving obstacles, act
                       app.add_option("--seed", o->seed, "seed of the episode generator")->capture_default_str();
                       app.add_option("--duration", o->duration, "seconds per episode")->capture_default_str()->check(CLI::Range(2.0, 120.0));
                       app.add_option("-o,--output", o->output, "per-episode JSON file")->capture_default_str();
+                      app.add_option("--episode", o->only, "run only this episode (named in a report) and write its scenario to OUTPUT.scenario.json");
                       app.add_option("--samples", o->samples, "the samples folder (scenes, framings)")->capture_default_str();
                       return [o] { return stress(*o); };
                     }}};

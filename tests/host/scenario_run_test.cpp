@@ -118,7 +118,12 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
                              (b.z - a.z) * s.state.velocity.z) / (len * v);
     if (cos_turn < std::cos(30 * M_PI / 180)) continue;  // a real change of direction may slow it
     double lowest = v;
-    for (size_t j = i; j < d.samples.size() && d.samples[j].t < s.t + 0.5; ++j) lowest = std::min(lowest, speed(d.samples[j]));
+    bool safety_acted = false;  // braking for an obstacle is the safety layer's job, not a replan's
+    for (size_t j = i; j < d.samples.size() && d.samples[j].t < s.t + 0.5; ++j) {
+      lowest = std::min(lowest, speed(d.samples[j]));
+      safety_acted |= d.samples[j].out.safety_flags != 0;
+    }
+    if (safety_acted) continue;
     EXPECT_GT(lowest, 0.85 * v) << "replan at t=" << s.t << ": " << v << " m/s dropped to " << lowest;
     ++checked;
   }

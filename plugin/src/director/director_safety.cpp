@@ -20,6 +20,22 @@ constexpr double kDodgeBuffer = 0.25;
 constexpr double kDodgeHysteresis = 0.1;
 // The filter's second static nearest point is taken this far ahead along the velocity (s).
 constexpr double kLookahead = 0.5;
+// An obstacle whose velocity changed by more than this (m/s) since the plan moved its sweep
+// by more than the margin over the horizon (0.1 m/s x 2.5 s = 0.25 m): plan again.
+constexpr double kPredictionChange = 0.1;
+
+std::vector<Vec3> obstacle_velocities(const safety::Surroundings& env) {
+  std::vector<Vec3> v;
+  if (env.scene) env.scene->obstacles().for_each([&](int32_t, const scene::Shape& s) { v.push_back(s.velocity); });
+  return v;
+}
+
+bool predictions_changed(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  if (a.size() != b.size()) return true;
+  for (size_t i = 0; i < a.size(); ++i)
+    if ((a[i] - b[i]).norm() > kPredictionChange) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -47,6 +63,11 @@ void Director::guard(const safety::Surroundings& env, Drone& d) {
   d.out.escaping = d.out.dodging = false;
   d.out.threat_kind = -1;
   d.out.threat_time = 0;
+  auto velocities = obstacle_velocities(env);
+  if (predictions_changed(velocities, d.predicted_with)) {
+    if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && !d.path.points.empty()) d.needs_plan = true;
+    d.predicted_with = std::move(velocities);
+  }
   // Inside radius + margin of anything: leave along rising clearance, sideways off a moving
   // hazard's line (never towards it), before anything else.
   const auto close = safety::hazards_at(env, p, p, need_now, safety_);

@@ -111,6 +111,9 @@ struct Drone {
   // Safety: while set, the drone flies here instead of its goal (a predicted hazard there, or
   // it is escaping from inside radius + margin).
   std::optional<Vec3> dodge;
+  // Obstacle velocities the current plan's sweeps were made from: when they change, so does
+  // where the planner must keep out of, and the drone plans again.
+  std::vector<Vec3> predicted_with;
 };
 
 }  // namespace dronecine::director
