@@ -287,7 +287,7 @@ void Director::update_drone(const World& w, Drone& d, double dt) {
   // + margin) sends it to a dodge point first; planning waits until the goal is clear again.
   const auto env = surroundings_of(w, d);
   guard(env, d);
-  if (d.needs_plan && !d.dodge && d.mode != Mode::Idle && d.mode != Mode::Manual) plan(w, d);
+  if (d.needs_plan && !d.dodge && d.mode != Mode::Idle) plan(w, d);
   follow(w, d, dt);
   filter_command(env, d, dt);
 }
