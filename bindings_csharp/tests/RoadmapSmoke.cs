@@ -5,7 +5,8 @@ namespace DroneCine.Smoke
 {
     public static class RoadmapSmoke
     {
-        static Context Studio()
+        // The studio with its floor; other smoke tests use it too.
+        internal static Context Studio()
         {
             var ctx = new Context();
             var s = SceneSettings.Default();

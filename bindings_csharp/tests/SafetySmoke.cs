@@ -1,19 +1,10 @@
 using System;
-using System.IO;
 
 namespace DroneCine.Smoke
 {
     public static class SafetySmoke
     {
-        static Context StudioContext()
-        {
-            var ctx = new Context();
-            var s = SceneSettings.Default();
-            s.HasFloor = 1;
-            s.FloorZ = 0;
-            ctx.LoadScene(Path.Combine(Program.Samples, "scenes/studio.obj"), s);
-            return ctx;
-        }
+        static Context StudioContext() { return RoadmapSmoke.Studio(); }
 
         [Smoke] public static void SettingsRoundTripAndBadValuesAreRefused()
         {

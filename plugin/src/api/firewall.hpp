@@ -43,7 +43,7 @@ void require(const T* p, const char* name) {
   X(dc_controller_settings) X(dc_drone_settings) X(dc_view_request) X(dc_framing_info)                  \
   X(dc_coordination_stats) X(dc_camera) X(dc_orientation_settings) X(dc_manipulation)                  \
   X(dc_manipulation_result) X(dc_framing_plan_request) X(dc_sketch_plan_request) X(dc_plan_result)     \
-  X(dc_trajectory_settings) X(dc_trajectory_info) X(dc_follower_settings)
+  X(dc_trajectory_settings) X(dc_trajectory_info) X(dc_follower_settings) X(dc_safety_settings)
 #define DC_STRUCT_NAME(T) \
   inline const char* struct_name(const T*) { return #T; }
 DC_SIZED_STRUCTS(DC_STRUCT_NAME)
