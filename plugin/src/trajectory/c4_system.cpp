@@ -1,6 +1,7 @@
 #include "trajectory/c4_system.hpp"
 
-#include <Eigen/LU>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseLU>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -75,7 +76,11 @@ C4System::C4System(std::vector<double> durations, Energy energy, StartState star
 
   // M D + B k = 0 from C3 and C4 at each interior joint j (segment j-1 end = segment j start).
   // Rows are scaled by T^order of the shorter side so short and long segments weigh alike.
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, m), B = Eigen::MatrixXd::Zero(m, inputs);
+  // Joint j's rows reach only the unknowns of joints j-1..j+1: M is block tridiagonal, so its
+  // sparse LU costs O(n) and so does each solve.
+  std::vector<Eigen::Triplet<double>> mt, bt;
+  mt.reserve(static_cast<size_t>(12 * m));
+  bt.reserve(static_cast<size_t>(12 * m));
   for (int j = 1; j < n; ++j) {
     for (int order = 3; order <= 4; ++order) {
       const int row = 2 * (j - 1) + (order - 3);
@@ -88,16 +93,29 @@ C4System::C4System(std::vector<double> durations, Energy energy, StartState star
         const int seg = j - 1 + side;
         for (int e = 0; e < 6; ++e) {
           const Source src = source_of(seg, e, n, start_);
-          if (src.kind == Source::Key) B(row, src.index) += scale * w(e);
-          else if (src.kind == Source::Unknown) M(row, src.index) += scale * w(e);
+          if (src.kind == Source::Key) bt.emplace_back(row, src.index, scale * w(e));
+          else if (src.kind == Source::Unknown) mt.emplace_back(row, src.index, scale * w(e));
         }
       }
     }
   }
-  S_ = m > 0 ? Eigen::MatrixXd(-M.partialPivLu().solve(B)) : Eigen::MatrixXd::Zero(0, inputs);
-  if (!S_.allFinite()) fail(Status::Degenerate, "the C4 system is singular for these segment durations");
+  B_.resize(m, inputs);
+  B_.setFromTriplets(bt.begin(), bt.end());
+  if (m > 0) {
+    Eigen::SparseMatrix<double> M(m, m);
+    M.setFromTriplets(mt.begin(), mt.end());
+    M.makeCompressed();
+    auto lu = std::make_shared<Lu>();
+    lu->compute(M);
+    if (lu->info() != Eigen::Success) fail(Status::Degenerate, "the C4 system is singular for these segment durations");
+    lu_ = std::move(lu);
+  }
 
   if (energy == Energy::Skip) return;
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, inputs);
+  if (m > 0) S = lu_->solve(Eigen::MatrixXd(B_));
+  S = -S;
+  if (!S.allFinite()) fail(Status::Degenerate, "the C4 system is singular for these segment durations");
   Q_ = Eigen::MatrixXd::Zero(inputs, inputs);
   Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, inputs);
   for (int i = 0; i < n; ++i) {
@@ -105,7 +123,7 @@ C4System::C4System(std::vector<double> durations, Energy energy, StartState star
     for (int e = 0; e < 6; ++e) {
       const Source src = source_of(i, e, n, start_);
       if (src.kind == Source::Key) P(e, src.index) = 1;
-      else if (src.kind == Source::Unknown) P.row(e) = S_.row(src.index);
+      else if (src.kind == Source::Unknown) P.row(e) = S.row(src.index);
     }
     const double T = durations_[static_cast<size_t>(i)];
     const Eigen::Matrix<double, 6, 6> H = C[static_cast<size_t>(i)].transpose() * jerk_energy(T) * C[static_cast<size_t>(i)];
@@ -119,7 +137,12 @@ PiecewiseQuintic C4System::interpolate(const KeyMatrix& keys) const {
   if (keys.rows() != input_count())
     fail(Status::InvalidArgument, "expected ", input_count(), " input rows (", n + 1, " key points",
          start_ == StartState::Given ? " and the start velocity and acceleration" : "", "), got ", keys.rows());
-  const Eigen::Matrix<double, Eigen::Dynamic, 3> D = S_ * keys;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> D(2 * (n - 1), 3);
+  if (lu_) {
+    D = lu_->solve(Eigen::MatrixXd(B_ * keys));
+    D = -D;
+    if (!D.allFinite()) fail(Status::Degenerate, "the C4 system is singular for these segment durations");
+  }
   std::vector<SegmentCoeffs> coeffs(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     Eigen::Matrix<double, 6, 3> y = Eigen::Matrix<double, 6, 3>::Zero();

@@ -10,6 +10,10 @@
 // key points and the same for the three axes: D = S k. The jerk integral is then a quadratic
 // form k^T Q k per axis, which is what the portal optimisation minimises.
 #include <Eigen/Core>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <memory>
 #include <vector>
 
 #include "trajectory/piecewise_quintic.hpp"
@@ -25,8 +29,8 @@ KeyMatrix with_start_state(const KeyMatrix& keys, const Vec3& velocity, const Ve
 
 class C4System {
  public:
-  // durations.size() >= 1, each > 0. The energy form costs O(n^3); interpolation alone
-  // (re-timing) skips it.
+  // durations.size() >= 1, each > 0. The energy form costs O(n^2) memory and O(n^3) time;
+  // interpolation alone (smoothing, re-timing) skips it and costs O(n).
   enum class Energy { Compute, Skip };
   explicit C4System(std::vector<double> durations, Energy energy = Energy::Compute,
                     StartState start = StartState::AtRest);
@@ -36,8 +40,6 @@ class C4System {
   // Rows of the input matrix: n + 1 key points, plus 2 with a given start state.
   int input_count() const { return segment_count() + (start_ == StartState::Given ? 3 : 1); }
   const std::vector<double>& durations() const { return durations_; }
-  // (2(n-1)) x input_count(): rows 2(j-1), 2(j-1)+1 give v_j, a_j of interior joint j.
-  const Eigen::MatrixXd& joint_map() const { return S_; }
   // input_count() squared, symmetric positive semi-definite: sum over axes of k_a^T Q k_a is
   // the integral of the squared jerk. Empty when built with Energy::Skip.
   const Eigen::MatrixXd& energy() const { return Q_; }
@@ -49,7 +51,10 @@ class C4System {
  private:
   std::vector<double> durations_;
   StartState start_ = StartState::AtRest;
-  Eigen::MatrixXd S_;
+  using Lu = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+  // M D + B k = 0 for the joint unknowns D; the factor is shared by copies (it is immutable).
+  std::shared_ptr<const Lu> lu_;
+  Eigen::SparseMatrix<double> B_;
   Eigen::MatrixXd Q_;
 };
 

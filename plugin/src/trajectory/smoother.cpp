@@ -8,6 +8,8 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "trajectory/disk_qcqp.hpp"
+#include "trajectory/jerk_problem.hpp"
 
 namespace dronecine::trajectory {
 
@@ -28,24 +30,9 @@ namespace {
 // Portals smaller than this pin their key point: a zero-radius disk constraint has no
 // interior, which interior-point methods handle badly.
 constexpr double kMinFreeRadius = 1e-9;
-
-struct FreePoint {
-  int key;        // index of the key point
-  Vec3 centre, e1, e2;
-  double radius;
-};
-
-// The QCQP in the free coordinates z: J(z) = z^T A z + 2 b^T z + c.
-struct Problem {
-  std::vector<FreePoint> free;
-  Eigen::MatrixXd A;
-  Eigen::VectorXd b;
-  double c = 0;
-  Eigen::VectorXd z0;
-  double scale = 1;  // objective scaling so Ipopt's tolerances mean the same for any scene size
-
-  double objective(const Eigen::VectorXd& z) const { return z.dot(A * z) + 2 * b.dot(z) + c; }
-};
+// Constraint violation accepted from either solver before the final projection (m^2, as
+// the disk constraint u^2 + w^2 <= r^2); Ipopt's constr_viol_tol.
+constexpr double kFeasibilityTolerance = 1e-9;
 
 void plane_basis(const Vec3& n, Vec3& e1, Vec3& e2) {
   const Vec3 u = n.normalized();
@@ -60,77 +47,65 @@ KeyMatrix to_matrix(const std::vector<Vec3>& keys) {
   return K;
 }
 
-// Key points for the free coordinates z: the fixed ones stay, the free ones move in their plane.
-KeyMatrix keys_from(const Problem& p, const KeyMatrix& base, const Eigen::VectorXd& z) {
-  KeyMatrix K = base;
-  for (size_t j = 0; j < p.free.size(); ++j) {
-    const auto& f = p.free[j];
-    K.row(f.key) = (f.centre + z(2 * j) * f.e1 + z(2 * j + 1) * f.e2).transpose();
-  }
-  return K;
-}
-
-// keys: the C4System's inputs (key points, then the start state if given); n segments.
-Problem build_problem(const KeyMatrix& keys, int n, const std::vector<Portal>& portals, const Eigen::MatrixXd& Q) {
-  Problem p;
-  const int rows = static_cast<int>(keys.rows());
+std::vector<PortalDisk> free_disks(int n, const std::vector<Portal>& portals) {
+  std::vector<PortalDisk> disks;
   for (int i = 1; i < n && !portals.empty(); ++i) {
     const Portal& portal = portals[static_cast<size_t>(i)];
     if (portal.radius <= kMinFreeRadius) continue;
-    FreePoint f{i, portal.centre, {}, {}, portal.radius};
-    plane_basis(portal.normal, f.e1, f.e2);
-    p.free.push_back(f);
+    PortalDisk d{i, portal.centre, {}, {}, portal.radius, -1};
+    plane_basis(portal.normal, d.e1, d.e2);
+    disks.push_back(d);
   }
-  const int m = static_cast<int>(p.free.size());
-  // k_a = base_a + E_a z with base the key points where free ones sit at their centre.
-  KeyMatrix base = keys;
-  for (const auto& f : p.free) base.row(f.key) = f.centre.transpose();
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(3 * rows, 2 * m);  // axis-major stacking
-  for (int j = 0; j < m; ++j)
-    for (int a = 0; a < 3; ++a) {
-      E(a * rows + p.free[static_cast<size_t>(j)].key, 2 * j) = p.free[static_cast<size_t>(j)].e1(a);
-      E(a * rows + p.free[static_cast<size_t>(j)].key, 2 * j + 1) = p.free[static_cast<size_t>(j)].e2(a);
-    }
-  p.A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
-  p.b = Eigen::VectorXd::Zero(2 * m);
-  for (int a = 0; a < 3; ++a) {
-    const auto Ea = E.middleRows(a * rows, rows);
-    const Eigen::VectorXd qa = Q * base.col(a);
-    p.A.noalias() += Ea.transpose() * Q * Ea;
-    p.b.noalias() += Ea.transpose() * qa;
-    p.c += base.col(a).dot(qa);
-  }
-  p.A = 0.5 * (p.A + p.A.transpose()).eval();
-  p.z0 = Eigen::VectorXd::Zero(2 * m);
+  return disks;
+}
+
+// The problem both solvers see: the jerk problem with its objective scaled so the solvers'
+// tolerances mean the same for any scene size, and where it starts.
+struct Problem {
+  JerkProblem jerk;
+  double scale = 1;
+  Eigen::VectorXd x0;  // the C4 curve through the planner's key points
+};
+
+Problem build_problem(const KeyMatrix& inputs, const std::vector<double>& durations, StartState start,
+                      std::vector<PortalDisk> disks, const PiecewiseQuintic& through_planner_points) {
+  Problem p;
+  p.jerk = build_jerk_problem(inputs, durations, start, std::move(disks));
+  p.x0 = p.jerk.variables(through_planner_points, inputs);
   double rmax = 0;
-  for (int j = 0; j < m; ++j) {
-    const auto& f = p.free[static_cast<size_t>(j)];
-    const Vec3 d = keys.row(f.key).transpose() - f.centre;
-    p.z0(2 * j) = d.dot(f.e1);
-    p.z0(2 * j + 1) = d.dot(f.e2);
-    rmax = std::max(rmax, f.radius);
-  }
-  const double curvature = m > 0 ? p.A.cwiseAbs().maxCoeff() * rmax * rmax : 0.0;
-  p.scale = 1.0 / std::max({curvature, std::abs(p.objective(p.z0)), 1e-12});
+  for (const auto& d : p.jerk.disks) rmax = std::max(rmax, d.radius);
+  double amax = 0;
+  for (int k = 0; k < p.jerk.A.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(p.jerk.A, k); it; ++it) amax = std::max(amax, std::abs(it.value()));
+  p.scale = 1.0 / std::max({amax * rmax * rmax, std::abs(p.jerk.objective(p.x0)), 1e-12});
   return p;
 }
 
-// Moves every free point back inside its disk (Ipopt satisfies constraints to a tolerance).
-void project(const Problem& p, Eigen::VectorXd& z) {
-  for (size_t j = 0; j < p.free.size(); ++j) {
-    const double r2 = z(2 * j) * z(2 * j) + z(2 * j + 1) * z(2 * j + 1);
-    const double r = p.free[j].radius;
-    if (r2 > r * r) {
-      const double s = r / std::sqrt(r2);
-      z(2 * j) *= s;
-      z(2 * j + 1) *= s;
+// Moves every free point back inside its disk (the solvers satisfy constraints to a tolerance).
+void project(const JerkProblem& p, Eigen::VectorXd& x) {
+  for (const auto& d : p.disks) {
+    const double r2 = x(d.var) * x(d.var) + x(d.var + 1) * x(d.var + 1);
+    if (r2 > d.radius * d.radius) {
+      const double s = d.radius / std::sqrt(r2);
+      x(d.var) *= s;
+      x(d.var + 1) *= s;
     }
   }
 }
 
 class PortalNlp : public Ipopt::TNLP {
  public:
-  explicit PortalNlp(const Problem& p) : p_(p), n_(static_cast<int>(p.z0.size())) {}
+  explicit PortalNlp(const Problem& p) : p_(p), n_(p.jerk.size()), disk_of_var_(static_cast<size_t>(n_), -1) {
+    for (size_t d = 0; d < p.jerk.disks.size(); ++d) {
+      disk_of_var_[static_cast<size_t>(p.jerk.disks[d].var)] = static_cast<int>(d);
+      disk_of_var_[static_cast<size_t>(p.jerk.disks[d].var + 1)] = static_cast<int>(d);
+    }
+    // The lower triangle of the banded Hessian: this is what MUMPS factorises.
+    const auto& A = p.jerk.A;
+    for (int k = 0; k < A.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it)
+        if (it.row() >= it.col()) lower_.push_back({static_cast<int>(it.row()), static_cast<int>(it.col()), it.value()});
+  }
 
   Eigen::VectorXd solution;
   bool has_solution = false;
@@ -138,9 +113,9 @@ class PortalNlp : public Ipopt::TNLP {
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = n_;
-    m = n_ / 2;
-    nnz_jac = n_;
-    nnz_h = n_ * (n_ + 1) / 2;  // the objective couples every pair of key points
+    m = static_cast<int>(p_.jerk.disks.size());
+    nnz_jac = 2 * m;
+    nnz_h = static_cast<int>(lower_.size());
     style = C_STYLE;
     return true;
   }
@@ -149,7 +124,7 @@ class PortalNlp : public Ipopt::TNLP {
                        Ipopt::Number* gu) override {
     for (int i = 0; i < n; ++i) xl[i] = -2e19, xu[i] = 2e19;
     for (int j = 0; j < m; ++j) {
-      const double r = p_.free[static_cast<size_t>(j)].radius;
+      const double r = p_.jerk.disks[static_cast<size_t>(j)].radius;
       gl[j] = -2e19;
       gu[j] = r * r;
     }
@@ -159,22 +134,25 @@ class PortalNlp : public Ipopt::TNLP {
   bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*,
                           Ipopt::Index, bool, Ipopt::Number*) override {
     if (init_x)
-      for (int i = 0; i < n; ++i) x[i] = p_.z0(i);
+      for (int i = 0; i < n; ++i) x[i] = p_.x0(i);
     return true;
   }
 
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    f = p_.scale * p_.objective(map(x, n));
+    f = p_.scale * p_.jerk.objective(map(x, n));
     return std::isfinite(f);
   }
 
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    Eigen::Map<Eigen::VectorXd>(g, n) = 2 * p_.scale * (p_.A * map(x, n) + p_.b);
+    Eigen::Map<Eigen::VectorXd>(g, n) = 2 * p_.scale * (p_.jerk.A * map(x, n) + p_.jerk.b);
     return true;
   }
 
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
-    for (int j = 0; j < m; ++j) g[j] = x[2 * j] * x[2 * j] + x[2 * j + 1] * x[2 * j + 1];
+    for (int j = 0; j < m; ++j) {
+      const int u = p_.jerk.disks[static_cast<size_t>(j)].var;
+      g[j] = x[u] * x[u] + x[u + 1] * x[u + 1];
+    }
     return true;
   }
 
@@ -182,24 +160,25 @@ class PortalNlp : public Ipopt::TNLP {
                   Ipopt::Index* cols, Ipopt::Number* values) override {
     for (int j = 0; j < m; ++j)
       for (int k = 0; k < 2; ++k) {
-        if (values) values[2 * j + k] = 2 * x[2 * j + k];
-        else rows[2 * j + k] = j, cols[2 * j + k] = 2 * j + k;
+        const int u = p_.jerk.disks[static_cast<size_t>(j)].var + k;
+        if (values) values[2 * j + k] = 2 * x[u];
+        else rows[2 * j + k] = j, cols[2 * j + k] = u;
       }
     return true;
   }
 
-  bool eval_h(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index,
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index,
               const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
               Ipopt::Number* values) override {
-    int k = 0;
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j <= i; ++j, ++k) {
-        if (!values) {
-          rows[k] = i, cols[k] = j;
-          continue;
-        }
-        values[k] = obj_factor * 2 * p_.scale * p_.A(i, j) + (i == j ? 2 * lambda[i / 2] : 0.0);
+    for (size_t k = 0; k < lower_.size(); ++k) {
+      const Entry& e = lower_[k];
+      if (!values) {
+        rows[k] = e.row, cols[k] = e.col;
+        continue;
       }
+      const int d = e.row == e.col ? disk_of_var_[static_cast<size_t>(e.row)] : -1;
+      values[k] = obj_factor * 2 * p_.scale * e.value + (d >= 0 ? 2 * lambda[d] : 0.0);
+    }
     return true;
   }
 
@@ -211,11 +190,17 @@ class PortalNlp : public Ipopt::TNLP {
   }
 
  private:
+  struct Entry {
+    int row, col;
+    double value;
+  };
   static Eigen::VectorXd map(const Ipopt::Number* x, Ipopt::Index n) {
     return Eigen::Map<const Eigen::VectorXd>(x, n);
   }
   const Problem& p_;
   int n_;
+  std::vector<int> disk_of_var_;
+  std::vector<Entry> lower_;
 };
 
 struct SolveOutcome {
@@ -253,11 +238,12 @@ Ipopt::IpoptApplication* ipopt_app() {
     auto opts = app->Options();
     opts->SetIntegerValue("print_level", 0);
     opts->SetStringValue("sb", "yes");
-    opts->SetNumericValue("constr_viol_tol", 1e-9);
+    opts->SetNumericValue("constr_viol_tol", kFeasibilityTolerance);
     // Monotone (Fiacco-McCormick) barrier: on these small convex problems it needs about
     // as many iterations as the adaptive strategy without its costly quality-function oracle.
     opts->SetStringValue("mu_strategy", "monotone");
-    // The Hessian is exact (eval_h), so no quasi-Newton.
+    // The Hessian is exact (eval_h), so no quasi-Newton. It is not constant (the disks'
+    // curvature enters it times their multipliers), so `hessian_constant` does not hold.
     opts->SetStringValue("hessian_approximation", "exact");
     // MUMPS by default reserves ten times its workspace estimate; for these small KKT systems
     // touching that memory costs more than the factorisation (Ipopt grows it if ever needed).
@@ -271,7 +257,7 @@ Ipopt::IpoptApplication* ipopt_app() {
 
 SolveOutcome solve_ipopt(const Problem& p, const SmoothSettings& s) {
   Ipopt::SmartPtr<PortalNlp> nlp = new PortalNlp(p);
-  SolveOutcome out{p.z0, SmoothStatus::SolverFailed, "", 0};
+  SolveOutcome out{p.x0, SmoothStatus::SolverFailed, "", 0};
   Ipopt::IpoptApplication* app = ipopt_app();
   if (!app) {
     out.message = "Ipopt initialisation failed";
@@ -288,6 +274,24 @@ SolveOutcome solve_ipopt(const Problem& p, const SmoothSettings& s) {
            status == Ipopt::Search_Direction_Becomes_Too_Small || status == Ipopt::Maximum_CpuTime_Exceeded)
     out.status = SmoothStatus::Approximate;
   out.z = nlp->solution;
+  return out;
+}
+
+SolveOutcome solve_interior_point(const Problem& p, const SmoothSettings& s) {
+  DiskQcqp q;
+  q.P = 2 * p.scale * p.jerk.A;
+  q.q = 2 * p.scale * p.jerk.b;
+  for (const auto& d : p.jerk.disks) q.var.push_back(d.var), q.radius.push_back(d.radius);
+  const DiskQcqpResult r = solve_disk_qcqp(q, p.x0, s.max_iterations, s.tolerance, kFeasibilityTolerance);
+  SolveOutcome out{r.x, SmoothStatus::SolverFailed, "", r.iterations};
+  switch (r.status) {
+    case DiskQcqpResult::Status::Converged: out.status = SmoothStatus::Optimal, out.message = "converged"; break;
+    case DiskQcqpResult::Status::IterationLimit:
+      out.status = SmoothStatus::Approximate, out.message = "iteration limit";
+      break;
+    case DiskQcqpResult::Status::Failed: out.z = p.x0, out.message = "interior point: factorisation failed"; break;
+  }
+  if (!out.z.allFinite()) out.z = p.x0, out.status = SmoothStatus::SolverFailed, out.message = "interior point: not finite";
   return out;
 }
 
@@ -342,23 +346,27 @@ SmoothResult smooth(const std::vector<Vec3>& key_points, const std::vector<Porta
   const int n = static_cast<int>(positions.rows()) - 1;
   SmoothResult r;
   r.allocated_times = allocate_times(positions, s.times, s.limits, start);
-  const C4System system(r.allocated_times, C4System::Energy::Compute, start);
-  r.jerk_interpolating = system.jerk_integral(keys);
+  const C4System system(r.allocated_times, C4System::Energy::Skip, start);
+  const PiecewiseQuintic interpolating = system.interpolate(keys);
+  r.jerk_interpolating = interpolating.jerk_integral();
   KeyMatrix inputs = keys;
   r.jerk_optimised = r.jerk_interpolating;
 
-  const Problem problem = build_problem(keys, n, portals, system.energy());
-  if (s.optimise && !problem.free.empty()) {
-    SolveOutcome o = solve_ipopt(problem, s);
-    project(problem, o.z);
-    const double J = problem.objective(o.z);
+  std::vector<PortalDisk> disks = free_disks(n, portals);
+  if (s.optimise && !disks.empty()) {
+    const Problem problem = build_problem(keys, r.allocated_times, start, std::move(disks), interpolating);
+    SolveOutcome o = s.solver == SmoothSolver::Ipopt ? solve_ipopt(problem, s) : solve_interior_point(problem, s);
+    project(problem.jerk, o.z);
     r.status = o.status;
     r.solver_message = o.message;
     r.iterations = o.iterations;
-    // Whatever Ipopt did, never return something worse than where it started.
-    if (std::isfinite(J) && J <= problem.objective(problem.z0)) {
-      inputs = keys_from(problem, keys, o.z);
-      r.jerk_optimised = system.jerk_integral(inputs);
+    // The C4 curve through the optimised key points (the solvers' joint derivatives are only
+    // as C4 as their tolerance); whatever the solver did, never worse than where it started.
+    const KeyMatrix candidate = problem.jerk.keys(keys, o.z);
+    const double J = system.interpolate(candidate).jerk_integral();
+    if (std::isfinite(J) && J <= r.jerk_interpolating) {
+      inputs = candidate;
+      r.jerk_optimised = J;
     }
   }
   r.keys = inputs.topRows(n + 1);

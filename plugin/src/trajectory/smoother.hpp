@@ -2,14 +2,13 @@
 // Section 6.3: the C4 piecewise quintic through the planner's key points, with each interior
 // key point free inside its portal disk so as to minimise the integral of the squared jerk.
 //
-// Reduced formulation: for fixed segment durations the C4 spline is a linear function of the
-// key points (C4System), so the jerk integral is a quadratic form in them. Ipopt moves only
-// the key points: each free one is k_i = c_i + u_i e1_i + w_i e2_i, (e1, e2) an orthonormal
-// basis of the portal plane, which makes "in the portal plane" exact by construction; the
-// disk is the inequality u_i^2 + w_i^2 <= r_i^2. Continuity and the zero end velocity and
-// acceleration (or the given start state) hold exactly for every iterate because the spline is re-solved, not
-// constrained. Gradient, Jacobian and Hessian are exact (the Hessian is constant plus the
-// constraints' diagonal).
+// Each free key point is k_i = c_i + u_i e1_i + w_i e2_i, (e1, e2) an orthonormal basis of the
+// portal plane, which makes "in the portal plane" exact by construction; the disk is the
+// inequality u_i^2 + w_i^2 <= r_i^2. The joints' velocities and accelerations are variables
+// too (jerk_problem.hpp): the objective is then a banded quadratic whose minimum over them is
+// the C4 spline, so the solver's Newton systems are banded and the cost grows linearly with
+// the segments. The returned curve is re-solved as the exact C4 spline through the optimised
+// key points. Gradient, Jacobian and Hessian are exact.
 #include <string>
 #include <vector>
 
@@ -24,12 +23,19 @@ struct Portal {
 };
 
 enum class SmoothStatus {
-  Optimal = 0,       // Ipopt converged
+  Optimal = 0,       // the solver converged
   Approximate = 1,   // iteration limit or "acceptable" stop: the best feasible iterate is returned
-  SolverFailed = 2,  // Ipopt failed: the curve through the planner's key points is returned
+  SolverFailed = 2,  // the solver failed: the curve through the planner's key points is returned
   NotOptimised = 3,  // nothing to optimise (no free key point, or optimisation switched off)
 };
 const char* to_string(SmoothStatus s);
+
+// Both solve the same banded problem (jerk_problem.hpp) to the same optimum; the interior
+// point is the default because Ipopt's per-iteration bookkeeping dominates on these sizes.
+enum class SmoothSolver {
+  InteriorPoint = 0,  // disk_qcqp.hpp: a band Cholesky per iteration
+  Ipopt = 1,          // the reference (MUMPS on the same sparse KKT system)
+};
 
 struct SmoothSettings {
   DynamicLimits limits;
@@ -40,15 +46,16 @@ struct SmoothSettings {
   Vec3 start_velocity = Vec3::Zero();
   Vec3 start_acceleration = Vec3::Zero();
   bool optimise = true;
-  int max_iterations = 100;  // Ipopt iterations; the QCQP typically converges in 10-25
-  double tolerance = 1e-6;   // Ipopt's relative convergence tolerance; the objective is scaled to O(1)
+  SmoothSolver solver = SmoothSolver::InteriorPoint;
+  int max_iterations = 100;  // solver iterations; the QCQP typically converges in 10-25
+  double tolerance = 1e-6;   // relative convergence tolerance (Ipopt's `tol`); the objective is scaled to O(1)
 };
 
 struct SmoothResult {
   PiecewiseQuintic curve;   // final, after re-timing
   KeyMatrix keys;           // key points the curve passes through, (n+1) x 3
   SmoothStatus status = SmoothStatus::NotOptimised;
-  std::string solver_message;        // Ipopt's return status when it ran
+  std::string solver_message;        // the solver's return status when it ran (Ipopt's status name)
   int iterations = 0;
   std::vector<double> allocated_times;  // durations before re-timing
   double jerk_interpolating = 0;     // jerk integral through the planner's points, allocated times
