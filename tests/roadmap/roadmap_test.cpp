@@ -9,8 +9,10 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "roadmap/dynamic_tags.hpp"
 #include "roadmap/roadmap.hpp"
 #include "roadmap/roadmap_cache.hpp"
+#include "scene/obstacles.hpp"
 #include "scene/scene.hpp"
 
 using namespace dronecine;
@@ -78,6 +80,54 @@ TEST_F(Studio, FreeSpaceIsMostlyCovered) {
   }
   ASSERT_GT(safe, 300);
   EXPECT_GT(static_cast<double>(in) / safe, 0.95) << in << " of " << safe;
+}
+
+// Region tagging walks the sphere grid, culling blocks of cells: it must tag exactly the
+// spheres the plain test over every sphere tags -- boxes, single half-spaces, open frustums
+// (no far plane) and regions reaching outside the scene.
+TEST_F(Studio, RegionTaggingThroughTheGridMatchesEverySphereTested) {
+  const double dr = map_->params().drone_radius;
+  const auto& spheres = map_->spheres();
+  const auto& b = scene_->bounds();
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0, 1), n(-1, 1);
+  const auto point = [&] { return Vec3(b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)) * 1.4 - Vec3::Constant(0.2))); };
+  const scene::ObstacleSet none;
+  int touched = 0, untouched = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    ConvexRegion r;
+    const Vec3 c = point();
+    if (trial % 3 == 0) {  // a box
+      const Vec3 h = Vec3(u(rng), u(rng), u(rng)) * 2.0;
+      for (int i = 0; i < 3; ++i) {
+        r.planes.push_back({Vec3::Unit(i), c[i] + h[i]});
+        r.planes.push_back({-Vec3::Unit(i), -(c[i] - h[i])});
+      }
+    } else if (trial % 3 == 1) {  // a half-space
+      const Vec3 nrm = Vec3(n(rng), n(rng), n(rng)).normalized();
+      r.planes.push_back({nrm, nrm.dot(c)});
+    } else {  // a frustum seen from c along a random direction, without a far plane
+      const Vec3 f = Vec3(n(rng), n(rng), n(rng)).normalized();
+      const Vec3 s = f.cross(Vec3::UnitZ()).norm() > 1e-3 ? Vec3(f.cross(Vec3::UnitZ()).normalized()) : Vec3::UnitX();
+      const Vec3 up = s.cross(f);
+      for (const Vec3& side : {s, Vec3(-s), up, Vec3(-up)}) {
+        const Vec3 nrm = (side - 0.5 * f).normalized();
+        r.planes.push_back({nrm, nrm.dot(c)});
+      }
+      r.planes.push_back({-f, -f.dot(c) - 0.3});
+    }
+    Tags tags(*map_);
+    tags.set_regions({r});
+    tags.update(*map_, none);
+    const ConvexRegion checked = checked_region(r, 0);
+    for (size_t k = 0; k < spheres.size(); ++k) {
+      const bool expected = sphere_touches_region(checked, spheres[k].centre, spheres[k].radius + dr);
+      ASSERT_EQ(tags.sphere_blocked(static_cast<int32_t>(k)), expected) << "trial " << trial << " sphere " << k;
+      (expected ? touched : untouched) += 1;
+    }
+  }
+  EXPECT_GT(touched, 100);
+  EXPECT_GT(untouched, 100);
 }
 
 TEST_F(Studio, PortalsLieOnBothSpheresAndEdgesInsideTheirSphere) {

@@ -45,6 +45,16 @@ bool sphere_touches_region(const ConvexRegion& r, const Vec3& c, double radius) 
   return true;
 }
 
+bool box_may_touch_region(const ConvexRegion& r, const Vec3& lo, const Vec3& hi, double pad) {
+  for (const Plane& p : r.planes) {
+    double nearest = 0;  // min over the box of normal . x; infinite sides give -inf
+    for (int i = 0; i < 3; ++i)
+      if (p.normal[i] != 0) nearest += p.normal[i] * (p.normal[i] > 0 ? lo[i] : hi[i]);
+    if (nearest - p.offset > pad) return false;
+  }
+  return true;
+}
+
 bool segment_touches_region(const ConvexRegion& r, const Vec3& a, const Vec3& b, double radius) {
   // Clip the segment against every plane pushed out by radius (Cyrus-Beck).
   double t0 = 0, t1 = 1;
@@ -106,9 +116,21 @@ void Tags::retag(const Roadmap& map, const scene::ObstacleSet& obstacles) {
       return true;
     });
   });
-  for (const ConvexRegion& r : regions_)
-    for (size_t s = 0; s < spheres.size(); ++s)
-      if (!sphere_blocked_[s] && sphere_touches_region(r, spheres[s].centre, spheres[s].radius + dr)) sphere_blocked_[s] = 1;
+  if (!regions_.empty()) {
+    double max_radius = 0;
+    for (const Sphere& s : spheres) max_radius = std::max(max_radius, s.radius);
+    // A sphere the test below accepts has its centre in a cell that box_may_touch_region
+    // accepts with this pad, so culling cells loses none of them.
+    const double pad = max_radius + dr;
+    for (const ConvexRegion& r : regions_)
+      map.grid().for_each_in_cells_where([&](const Vec3& lo, const Vec3& hi) { return box_may_touch_region(r, lo, hi, pad); },
+                                         [&](int32_t s) {
+                                           if (!sphere_blocked_[s] &&
+                                               sphere_touches_region(r, spheres[s].centre, spheres[s].radius + dr))
+                                             sphere_blocked_[s] = 1;
+                                           return true;
+                                         });
+  }
   // A portal lies inside both its spheres, so only portals of touched spheres can be touched.
   for (size_t s = 0; s < spheres.size(); ++s) {
     if (!sphere_blocked_[s]) continue;

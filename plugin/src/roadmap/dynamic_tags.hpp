@@ -80,6 +80,9 @@ class Tags {
 // Distance-bound tests shared with the planners' path checks.
 bool sphere_touches_region(const ConvexRegion& r, const Vec3& c, double radius);
 bool segment_touches_region(const ConvexRegion& r, const Vec3& a, const Vec3& b, double radius);
+// False only if the box [lo, hi] (sides may be infinite) lies farther than pad outside one of
+// the region's planes: then no sphere of radius <= pad centred in it touches the region.
+bool box_may_touch_region(const ConvexRegion& r, const Vec3& lo, const Vec3& hi, double pad);
 // Sphere tracing on the obstacles' exact signed distance: false as soon as the clearance of a
 // drone of radius r would drop below kSegmentTolerance.
 bool segment_clear_of_obstacles(const scene::ObstacleSet& obstacles, const Vec3& a, const Vec3& b, double r);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dronecine::roadmap {
 
@@ -16,6 +17,14 @@ void SphereGrid::cell_range(const Vec3& lo, const Vec3& hi, int* a, int* b) cons
   for (int i = 0; i < 3; ++i) {
     a[i] = std::clamp(static_cast<int>(std::floor((lo[i] - origin_[i]) / cell_)), 0, dims_[i] - 1);
     b[i] = std::clamp(static_cast<int>(std::floor((hi[i] - origin_[i]) / cell_)), 0, dims_[i] - 1);
+  }
+}
+
+void SphereGrid::block_box(const int* a, const int* b, Vec3& lo, Vec3& hi) const {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = a[i] == 0 ? -inf : origin_[i] + a[i] * cell_;
+    hi[i] = b[i] == dims_[i] - 1 ? inf : origin_[i] + (b[i] + 1) * cell_;
   }
 }
 
