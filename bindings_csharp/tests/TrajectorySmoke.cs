@@ -43,6 +43,23 @@ namespace DroneCine.Smoke
             }
         }
 
+        [Smoke] public static void IpoptAndTheInteriorPointAgree()
+        {
+            using (var ctx = new Context())
+            {
+                var k = Keys();
+                var s = TrajectorySettings.Default();
+                Assert.True(s.Solver == SmoothSolver.InteriorPoint, "interior point by default");
+                var fast = ctx.TrajectoryInfo(ctx.SmoothTrajectory(k, Portals(k), s));
+                s.Solver = SmoothSolver.Ipopt;
+                var reference = ctx.TrajectoryInfo(ctx.SmoothTrajectory(k, Portals(k), s));
+                Assert.True(reference.Status == SmoothStatus.Optimal, "Ipopt optimal, got " + reference.Status);
+                Assert.Near(fast.JerkOptimised, reference.JerkOptimised, 1e-4 * reference.JerkOptimised, "same optimum");
+                s.Solver = (SmoothSolver)7;
+                Assert.Throws(Status.InvalidArgument, () => ctx.SmoothTrajectory(k, Portals(k), s), "unknown solver refused");
+            }
+        }
+
         [Smoke] public static void FollowsAndControls()
         {
             using (var ctx = new Context())

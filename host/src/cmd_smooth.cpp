@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -181,9 +182,13 @@ void add_limits(CLI::App& app, dc_trajectory_settings& s) {
                                        "x,y,z: the curve's velocity at the first key point (m/s; default 0, at rest)");
   app.add_option_function<std::string>("--start-acceleration", vec3_into(s.start_acceleration, "--start-acceleration"),
                                        "x,y,z: the curve's acceleration at the first key point (m/s^2; default 0)");
+  const std::map<std::string, int32_t> solvers{{"interior-point", DC_SMOOTH_SOLVER_INTERIOR_POINT},
+                                               {"ipopt", DC_SMOOTH_SOLVER_IPOPT}};
+  app.add_option("--solver", s.solver, "portal optimiser: interior-point (default) or ipopt (the reference)")
+      ->transform(CLI::CheckedTransformer(solvers, CLI::ignore_case));
 }
 
-const Register smooth_reg{{"smooth", "Smooth key points into a C4 trajectory (Ipopt, portal-constrained jerk minimisation)",
+const Register smooth_reg{{"smooth", "Smooth key points into a C4 trajectory (portal-constrained jerk minimisation)",
                            [](CLI::App& app) {
                              struct Opts {
                                std::string points, csv = "curve.csv", svg;

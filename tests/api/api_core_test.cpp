@@ -229,3 +229,30 @@ TEST(ApiTrajectory, StartStateIsKeptAndBadValuesAreNamed) {
   EXPECT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 3, &ts, &t), DC_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(x.error().find("start_acceleration"), std::string::npos) << x.error();
 }
+
+// The portal optimiser is selectable; both reach the same optimum, and a bad value is named.
+TEST(ApiTrajectory, SolverIsSelectableAndBothAgree) {
+  Ctx x;
+  const dc_vec3 keys[5] = {{0, 0, 1.5}, {2, 1, 1.5}, {4, -1, 2}, {6, 1, 1.5}, {8, 0, 1.5}};
+  dc_portal portals[5] = {};
+  for (int i = 0; i < 5; ++i) portals[i] = {keys[i], {1, 0, 0}, 0.6, -1, -1};
+  dc_trajectory_settings ts = dc_default_trajectory_settings();
+  EXPECT_EQ(ts.solver, DC_SMOOTH_SOLVER_INTERIOR_POINT);
+  dc_trajectory_info info[2];
+  for (int k = 0; k < 2; ++k) {
+    ts.solver = k == 0 ? DC_SMOOTH_SOLVER_INTERIOR_POINT : DC_SMOOTH_SOLVER_IPOPT;
+    dc_trajectory_id t{};
+    ASSERT_EQ(dc_trajectory_smooth(x.c, keys, portals, 5, &ts, &t), DC_OK) << x.error();
+    info[k].size = sizeof(dc_trajectory_info);
+    ASSERT_EQ(dc_trajectory_get_info(x.c, t, &info[k]), DC_OK) << x.error();
+    EXPECT_EQ(info[k].status, DC_SMOOTH_OPTIMAL);
+  }
+  EXPECT_LT(info[0].jerk_optimised, info[0].jerk_interpolating);
+  // Ipopt at its default tolerance stops within 1e-4 (relative) above the optimum.
+  EXPECT_NEAR(info[0].jerk_optimised, info[1].jerk_optimised, 1e-4 * info[1].jerk_optimised);
+  EXPECT_LE(info[0].jerk_optimised, info[1].jerk_optimised * (1 + 1e-9));
+  ts.solver = 7;
+  dc_trajectory_id t{};
+  EXPECT_EQ(dc_trajectory_smooth(x.c, keys, portals, 5, &ts, &t), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("solver"), std::string::npos) << x.error();
+}

@@ -8,6 +8,8 @@ namespace DroneCine
 {
     public enum SmoothStatus : int { Optimal = 0, Approximate = 1, SolverFailed = 2, NotOptimised = 3 }
     public enum FollowInput : int { Acceleration = 0, Speed = 1 }
+    // Both reach the same optimum; Ipopt is the reference, the interior point the fast default.
+    public enum SmoothSolver : int { InteriorPoint = 0, Ipopt = 1 }
 
     [StructLayout(LayoutKind.Sequential)]
     public struct TrajectoryId
@@ -38,6 +40,7 @@ namespace DroneCine
         public double Tolerance;
         public Vec3 StartVelocity;       // m/s at the first key point (a drone replanning in flight)
         public Vec3 StartAcceleration;   // m/s^2 at the first key point
+        public SmoothSolver Solver;
         public static TrajectorySettings Default() { return Native.dc_default_trajectory_settings(); }
     }
 

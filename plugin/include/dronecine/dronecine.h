@@ -596,12 +596,19 @@ typedef struct dc_trajectory_id { int32_t index; uint32_t generation; } dc_traje
  * (metres, >= 0; 0 pins the point); sphere_a / sphere_b are ignored here. */
 
 typedef enum dc_smooth_status {
-  DC_SMOOTH_OPTIMAL = 0,        /* Ipopt converged */
+  DC_SMOOTH_OPTIMAL = 0,        /* the solver converged */
   DC_SMOOTH_APPROXIMATE = 1,    /* iteration limit / acceptable stop: best feasible iterate */
-  DC_SMOOTH_SOLVER_FAILED = 2,  /* Ipopt failed: the curve through the given key points */
+  DC_SMOOTH_SOLVER_FAILED = 2,  /* the solver failed: the curve through the given key points */
   DC_SMOOTH_NOT_OPTIMISED = 3,  /* no free key point, or optimise = 0 */
   DC_SMOOTH_STATUS_FORCE32 = 0x7fffffff
 } dc_smooth_status;
+
+/* Both solve the same banded problem to the same optimum (within 1e-8 in jerk, tested). */
+typedef enum dc_smooth_solver {
+  DC_SMOOTH_SOLVER_INTERIOR_POINT = 0, /* default: band Cholesky interior point, the fastest */
+  DC_SMOOTH_SOLVER_IPOPT = 1,          /* Ipopt (MUMPS), the reference */
+  DC_SMOOTH_SOLVER_FORCE32 = 0x7fffffff
+} dc_smooth_solver;
 
 typedef struct dc_trajectory_settings {
   int32_t size;             /* sizeof(dc_trajectory_settings) */
@@ -610,12 +617,13 @@ typedef struct dc_trajectory_settings {
   double nominal_speed;     /* m/s, > 0; cruise speed turning segment lengths into durations; default 1.5 */
   double min_segment_time;  /* s, > 0; default 0.2 */
   int32_t optimise;         /* 1: move key points within portals (default); 0: interpolate only */
-  int32_t max_iterations;   /* Ipopt iterations, 1..100000; default 100 */
-  double tolerance;         /* Ipopt relative tolerance on the O(1)-scaled objective, > 0; default 1e-6 */
+  int32_t max_iterations;   /* solver iterations, 1..100000; default 100 */
+  double tolerance;         /* relative tolerance on the O(1)-scaled objective (Ipopt's tol), > 0; default 1e-6 */
   dc_vec3 start_velocity;     /* m/s at the first key point; default 0 (start at rest). A drone
                                  replanning in flight passes its own so the curve leaves the way
                                  it flies; |v| <= max_speed */
   dc_vec3 start_acceleration; /* m/s^2 at the first key point; default 0; |a| <= max_acceleration */
+  int32_t solver;             /* dc_smooth_solver; default DC_SMOOTH_SOLVER_INTERIOR_POINT */
 } dc_trajectory_settings;
 
 DC_API dc_trajectory_settings dc_default_trajectory_settings(void);
@@ -633,7 +641,7 @@ typedef struct dc_trajectory_info {
   int32_t status;              /* dc_smooth_status */
   int32_t retimed;             /* 1 if sections were slowed to respect the limits */
   int32_t segment_count;
-  int32_t iterations;          /* Ipopt iterations */
+  int32_t iterations;          /* solver iterations */
   double duration;             /* s */
   double length;               /* m, arc length */
   double jerk_interpolating;   /* m^2/s^5: jerk integral through the given key points, allocated times */

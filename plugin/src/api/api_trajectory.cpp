@@ -14,6 +14,8 @@ static_assert(static_cast<int>(trajectory::SmoothStatus::Approximate) == DC_SMOO
 static_assert(static_cast<int>(trajectory::SmoothStatus::SolverFailed) == DC_SMOOTH_SOLVER_FAILED);
 static_assert(static_cast<int>(trajectory::SmoothStatus::NotOptimised) == DC_SMOOTH_NOT_OPTIMISED);
 static_assert(static_cast<int>(trajectory::FollowInput::Speed) == DC_FOLLOW_SPEED);
+static_assert(static_cast<int>(trajectory::SmoothSolver::Ipopt) == DC_SMOOTH_SOLVER_IPOPT);
+static_assert(static_cast<int>(trajectory::SmoothSolver::InteriorPoint) == DC_SMOOTH_SOLVER_INTERIOR_POINT);
 
 namespace {
 
@@ -31,6 +33,10 @@ trajectory::SmoothSettings convert(const dc_trajectory_settings& s) {
   out.tolerance = s.tolerance;
   out.start_velocity = to_vec(s.start_velocity, "settings->start_velocity");
   out.start_acceleration = to_vec(s.start_acceleration, "settings->start_acceleration");
+  if (s.solver != DC_SMOOTH_SOLVER_INTERIOR_POINT && s.solver != DC_SMOOTH_SOLVER_IPOPT)
+    fail(Status::InvalidArgument, "settings->solver must be DC_SMOOTH_SOLVER_INTERIOR_POINT (0) or DC_SMOOTH_SOLVER_IPOPT (1), got ",
+         s.solver);
+  out.solver = static_cast<trajectory::SmoothSolver>(s.solver);
   return out;
 }
 
@@ -86,6 +92,7 @@ DC_API dc_trajectory_settings dc_default_trajectory_settings(void) {
   s.tolerance = d.tolerance;
   s.start_velocity = from_vec(d.start_velocity);
   s.start_acceleration = from_vec(d.start_acceleration);
+  s.solver = static_cast<int32_t>(d.solver);
   return s;
 }
 
