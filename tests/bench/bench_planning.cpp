@@ -2,7 +2,9 @@
 // time for framing mode (tau-space and Euclidean A*) and sketch mode on the four sample
 // environments. Each benchmark cycles through 32 fixed random queries of its scene.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -107,6 +109,29 @@ World& world(int index) {
   return *w;
 }
 
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Per-plan CPU times, for the tail: the mean hides the few long cross-scene queries that
+// decide whether a director's replan arrives in time.
+struct Latencies {
+  std::vector<double> ms;
+  double started = 0;
+  void start() { started = thread_cpu_seconds(); }
+  void stop() { ms.push_back(1e3 * (thread_cpu_seconds() - started)); }
+  void report(benchmark::State& st) {
+    if (ms.empty()) return;
+    std::sort(ms.begin(), ms.end());
+    const auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<size_t>(q * static_cast<double>(ms.size())))]; };
+    st.counters["p50_ms"] = at(0.5);
+    st.counters["p99_ms"] = at(0.99);
+    st.counters["max_ms"] = ms.back();
+  }
+};
+
 void counters(benchmark::State& st, const World& w, double nodes, double found, double plans, double expansions) {
   st.counters["expansions"] = plans > 0 ? expansions / plans : 0;
   st.counters["spheres"] = static_cast<double>(w.map.spheres().size());
@@ -144,16 +169,20 @@ void BM_Framing(benchmark::State& st, plan::Metric metric, Queries set) {
   }
   size_t i = 0;
   double nodes = 0, found = 0, plans = 0, expansions = 0;
+  Latencies latency;
   for (auto _ : st) {
     auto r = queries[i++ % queries.size()];
     r.metric = metric;
+    latency.start();
     const plan::Path p = w.planner.plan_framing({w.map, w.tags, *w.scene}, r);
+    latency.stop();
     benchmark::DoNotOptimize(p.cost);
     plans += 1;
     expansions += static_cast<double>(p.expansions);
     if (p.found()) found += 1, nodes += static_cast<double>(p.points.size());
   }
   counters(st, w, nodes, found, plans, expansions);
+  latency.report(st);
   st.counters["queries"] = static_cast<double>(queries.size());
   // Outside the timed loop: mean optimal cost over the heuristic at the start.
   double ratio = 0;
@@ -171,14 +200,18 @@ void BM_Sketch(benchmark::State& st) {
   World& w = world(static_cast<int>(st.range(0)));
   size_t i = 0;
   double nodes = 0, found = 0, plans = 0, expansions = 0;
+  Latencies latency;
   for (auto _ : st) {
+    latency.start();
     const plan::Path p = w.planner.plan_sketch({w.map, w.tags, *w.scene}, w.sketches[i++ % w.sketches.size()], {});
+    latency.stop();
     benchmark::DoNotOptimize(p.cost);
     plans += 1;
     expansions += static_cast<double>(p.expansions);
     if (p.found()) found += 1, nodes += static_cast<double>(p.points.size());
   }
   counters(st, w, nodes, found, plans, expansions);
+  latency.report(st);
 }
 
 void BM_RoadmapBuild(benchmark::State& st) {
