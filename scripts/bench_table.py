@@ -42,10 +42,11 @@ METRICS = [
     ("dc_step, 4 walking drones, p90", "bench_coordination", "BM_DirectorStep/1", "frame_p90_ms", "ms", "<= 1 ms", "-"),
 ]
 
+# Run names may go on past the argument (/manual_time, /iterations:1), hence (/|$).
 FILTERS = {
-    "bench_smoothing": "BM_SmoothPortals(Ipopt)?/(40|160)$",
-    "bench_planning": "BM_(Framing/(tau|random_tau)|Sketch|RoadmapBuild)/3$",
-    "bench_coordination": "BM_(InitialAssignment|RepairMovedFrame)/4$|BM_DirectorStep/1$",
+    "bench_smoothing": "BM_SmoothPortals(Ipopt)?/(40|160)(/|$)",
+    "bench_planning": "BM_(Framing/(tau|random_tau)|Sketch|RoadmapBuild)/3(/|$)",
+    "bench_coordination": "BM_(InitialAssignment|RepairMovedFrame)/4(/|$)|BM_DirectorStep/1(/|$)",
 }
 
 
