@@ -9,8 +9,13 @@ namespace dronecine::hw::at {
 
 namespace {
 
+// The guide writes every command as "AT*NAME=%d,...": the drone reads a signed 32-bit number,
+// so a number above INT32_MAX cannot be sent (CommandQueue wraps to 1 before that).
 void require_seq(uint32_t seq, const char* what) {
   if (seq == 0) throw std::invalid_argument(std::string(what) + ": sequence number must start at 1, got 0");
+  if (seq > static_cast<uint32_t>(kMaxSequence))
+    throw std::invalid_argument(std::string(what) + ": sequence number " + std::to_string(seq) +
+                                " is above the drone's largest, " + std::to_string(kMaxSequence));
 }
 
 void require_unit(float v, const char* name) {
@@ -143,8 +148,9 @@ std::optional<Parsed> parse_command(std::string_view command) {
   p.name = std::string(command.substr(3, eq - 3));
   auto parts = split_args(command.substr(eq + 1));
   if (!parts || parts->empty()) return std::nullopt;
+  // 0 is well formed: node-ar-drone numbers from 0 and real drones run its first command.
   auto seq = decode_int((*parts)[0]);
-  if (!seq || *seq <= 0) return std::nullopt;
+  if (!seq || *seq < 0) return std::nullopt;
   p.seq = static_cast<uint32_t>(*seq);
   p.args.assign(parts->begin() + 1, parts->end());
   // "AT*FTRIM=5," leaves one empty trailing argument; it is syntax, not an argument.
@@ -186,7 +192,7 @@ std::optional<Pcmd> decode_pcmd(const Parsed& c) {
   p.gaz = bits_float(v[3]);
   p.yaw = bits_float(v[4]);
   for (float f : {p.roll, p.pitch, p.gaz, p.yaw})
-    if (!std::isfinite(f) || f < -1.0f || f > 1.0f) return std::nullopt;
+    if (!std::isfinite(f)) return std::nullopt;
   return p;
 }
 

@@ -74,9 +74,51 @@ TEST(AtCommands, ParserCountsMalformedAndTruncatedCommands) {
   EXPECT_EQ(malformed, 3);
   at::Parsed bad{"PCMD", 1, {"1", "0", "0"}};
   EXPECT_FALSE(at::decode_pcmd(bad));
-  // Values outside [-1, 1] decoded from bits are refused, as the firmware would clip them.
+  // Finite values outside [-1, 1] decode (the receiver clamps them); NaN does not.
   at::Parsed big{"PCMD", 1, {"1", std::to_string(at::float_bits(2.0f)), "0", "0", "0"}};
-  EXPECT_FALSE(at::decode_pcmd(big));
+  ASSERT_TRUE(at::decode_pcmd(big));
+  EXPECT_EQ(at::decode_pcmd(big)->roll, 2.0f);
+  at::Parsed nan{"PCMD", 1, {"1", std::to_string(at::float_bits(std::nanf(""))), "0", "0", "0"}};
+  EXPECT_FALSE(at::decode_pcmd(nan));
+}
+
+// The drone reads "AT*NAME=%d": builders, parser and queue agree on 0..INT32_MAX.
+TEST(AtCommands, SequenceNumbersStayInTheDronesSigned32BitRange) {
+  EXPECT_NO_THROW(at::ref(INT32_MAX, at::RefAction::Land));
+  try {
+    at::ref(static_cast<uint32_t>(INT32_MAX) + 1, at::RefAction::Land);
+    FAIL() << "a number above INT32_MAX was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2147483648"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(at::pcmd(4000000000u, {}), std::invalid_argument);
+  auto top = at::parse_command("AT*REF=2147483647,0");
+  ASSERT_TRUE(top);
+  EXPECT_EQ(top->seq, 2147483647u);
+  EXPECT_FALSE(at::parse_command("AT*REF=2147483648,0")) << "above the drone's int32";
+  EXPECT_FALSE(at::parse_command("AT*REF=-1,0"));
+  auto zero = at::parse_command("AT*CTRL=0,5,0");
+  ASSERT_TRUE(zero) << "node-ar-drone's first command is numbered 0";
+  EXPECT_EQ(zero->seq, 0u);
+
+  CommandQueue q(at::kMaxDatagramBytes, INT32_MAX - 1);
+  for (int i = 0; i < 3; ++i) q.add([](uint32_t s) { return at::comwdg(s); });
+  EXPECT_EQ(q.take_datagrams()[0], "AT*COMWDG=2147483646\rAT*COMWDG=2147483647\rAT*COMWDG=1\r")
+      << "after INT32_MAX the queue wraps to 1, which resets the drone's count";
+  EXPECT_THROW(CommandQueue(at::kMaxDatagramBytes, 0), std::invalid_argument);
+  EXPECT_THROW(CommandQueue(at::kMaxDatagramBytes, static_cast<uint32_t>(INT32_MAX) + 1), std::invalid_argument);
+}
+
+TEST(AtCommands, FtrimParsesWithAndWithoutTheTrailingComma) {
+  auto guide = at::parse_command("AT*FTRIM=7,");
+  auto peer = at::parse_command("AT*FTRIM=7");
+  ASSERT_TRUE(guide);
+  ASSERT_TRUE(peer);
+  EXPECT_EQ(guide->name, peer->name);
+  EXPECT_EQ(guide->seq, peer->seq);
+  EXPECT_TRUE(guide->args.empty());
+  EXPECT_TRUE(peer->args.empty());
+  EXPECT_EQ(at::ftrim(7), "AT*FTRIM=7,\r") << "dronecine keeps sending the guide's form";
 }
 
 TEST(CommandQueue, SequenceStartsAtOneAndEveryCommandConsumesOne) {

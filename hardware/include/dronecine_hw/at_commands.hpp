@@ -2,6 +2,7 @@
 // AR.Drone 2.0 AT commands (SDK 2.0 developer guide, chapter 6), as pure string builders and a
 // parser for the emulator. Every command is "AT*NAME=<seq>[,args]\r"; the sequence number is
 // the caller's business (CommandQueue hands them out).
+#include <climits>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,6 +17,8 @@ inline constexpr int32_t kRefTakeoffBit = 1 << 9;
 inline constexpr int32_t kRefEmergencyBit = 1 << 8;
 // AT*CTRL mode that acknowledges a configuration (ACK_CONTROL_MODE in the SDK's enum).
 inline constexpr int kCtrlAckMode = 5;
+// The largest sequence number: the drone parses it as a signed 32-bit "%d" (guide 6.2).
+inline constexpr int32_t kMaxSequence = INT32_MAX;
 // One UDP datagram on port 5556 carries at most this many bytes (guide 6.1).
 inline constexpr std::size_t kMaxDatagramBytes = 1024;
 
@@ -34,7 +37,7 @@ struct Pcmd {
   float roll = 0, pitch = 0, gaz = 0, yaw = 0;
 };
 
-// Builders throw std::invalid_argument naming the bad argument (seq 0, NaN or out of [-1, 1]
+// Builders throw std::invalid_argument naming the bad argument (seq 0 or above kMaxSequence, NaN or out of [-1, 1]
 // PCMD values, quotes or control characters inside CONFIG strings).
 std::string ref(uint32_t seq, RefAction action);
 std::string pcmd(uint32_t seq, const Pcmd& p);
@@ -57,7 +60,8 @@ std::vector<Parsed> parse_datagram(std::string_view datagram, int* malformed = n
 // Parses one "AT*NAME=seq,...". Returns nullopt if it is not well formed.
 std::optional<Parsed> parse_command(std::string_view command);
 
-// Decoders for the emulator; nullopt on a malformed argument list.
+// Decoders for the emulator; nullopt on a malformed argument list. decode_pcmd accepts any
+// finite value (the receiver clamps to [-1, 1]); NaN or infinity is malformed.
 std::optional<Pcmd> decode_pcmd(const Parsed& c);
 std::optional<int32_t> decode_int(const std::string& text);
 

@@ -12,7 +12,8 @@ namespace dronecine::hw {
 class CommandQueue {
  public:
   // `max_bytes` per datagram; the AR.Drone's limit is 1024 (at::kMaxDatagramBytes).
-  explicit CommandQueue(std::size_t max_bytes = 1024);
+  // `first_sequence` in [1, at::kMaxSequence]; after kMaxSequence numbering wraps to 1.
+  explicit CommandQueue(std::size_t max_bytes = 1024, uint32_t first_sequence = 1);
 
   // Calls build(seq) with the next sequence number and queues the string it returns.
   // Throws std::invalid_argument if the command alone is longer than a datagram (the number
