@@ -28,6 +28,15 @@ FirstOrderQuadrotor::FirstOrderQuadrotor(FirstOrderQuadrotorParams p) : p_(p) {
     throw std::invalid_argument("FirstOrderQuadrotorParams.drag must be >= 0, got " + std::to_string(p.drag));
 }
 
+void FirstOrderQuadrotor::set_limits(const AirframeLimits& l) {
+  for (double v : {l.max_tilt, l.max_vertical_speed, l.max_yaw_rate})
+    if (!std::isfinite(v) || v <= 0)
+      throw std::invalid_argument("FirstOrderQuadrotor::set_limits: every limit must be positive, got " + std::to_string(v));
+  p_.max_tilt = l.max_tilt;
+  p_.max_vertical_speed = l.max_vertical_speed;
+  p_.max_yaw_rate = l.max_yaw_rate;
+}
+
 void FirstOrderQuadrotor::reset(const Eigen::Vector3d& position, double yaw) {
   s_ = AirframeState{};
   s_.position = position;

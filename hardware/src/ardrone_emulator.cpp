@@ -12,6 +12,7 @@ constexpr double kRadToMilliDeg = 180000.0 / M_PI;
 // The longest flight update one tick simulates; a stalled caller gets a bounded catch-up.
 constexpr double kMaxCatchUp = 10.0;
 constexpr double kMaxAirframeStep = 1.0;
+constexpr double kCeilingApproach = 0.5;  // m
 
 bool airborne(navdata::ControlState s) {
   using S = navdata::ControlState;
@@ -38,6 +39,8 @@ ArDroneEmulator::ArDroneEmulator(EmulatorConfig config, std::unique_ptr<Airframe
       at_socket_(Endpoint{config_.bind_ip, config_.at_port}),
       nav_socket_(Endpoint{config_.bind_ip, config_.navdata_port}) {
   airframe_->reset(config_.start_position, config_.start_yaw);
+  const DroneLimits factory = settings_.limits();
+  airframe_->set_limits({factory.max_tilt, factory.max_vertical_speed, factory.max_yaw_rate});
 }
 
 uint32_t ArDroneEmulator::state_bits() const {
@@ -63,8 +66,12 @@ void ArDroneEmulator::tick(double now) {
     watchdog_ = true;
     ++stats_.watchdog_trips;
   }
+  stale_ = now - last_command_ > config_.watchdog_after;
   if (now - last_command_ > config_.com_lost_after && !com_lost_) {
     com_lost_ = true;
+    // The guide: the count restarts when a client "disconnects", i.e. sends nothing for 2 s.
+    if (last_seq_) ++stats_.sequence_resets;
+    last_seq_.reset();
     if (airborne(control_) && control_ != navdata::ControlState::Landing) control_ = navdata::ControlState::Landing;
   }
   const double dt = std::min(now - last_tick_, kMaxCatchUp);
@@ -99,9 +106,13 @@ void ArDroneEmulator::receive_commands(double now) {
   }
 }
 
+// The guide: a number lower than the last one run is ignored, and a 1 restarts the count.
+bool ArDroneEmulator::sequence_ok(uint32_t seq) const { return !last_seq_ || seq >= *last_seq_ || seq == 1; }
+
 void ArDroneEmulator::handle(const at::Parsed& c, double now) {
   ++stats_.commands;
-  const bool accepted = !last_seq_ || c.seq > *last_seq_ || c.seq == 1;
+  const bool accepted = sequence_ok(c.seq);
+  if (accepted && last_seq_ && c.seq == 1 && *last_seq_ > 1) ++stats_.sequence_resets;
   if (log_.size() < config_.max_log) log_.push_back({now, c, accepted});
   if (!accepted) {
     ++stats_.out_of_sequence;
@@ -109,14 +120,26 @@ void ArDroneEmulator::handle(const at::Parsed& c, double now) {
   }
   last_seq_ = c.seq;
   last_command_ = now;
+  stale_ = false;
   com_lost_ = false;
   if (c.name == "REF") {
+    // Only bits 8 and 9 mean anything: node-ar-drone sends 0 and 512 without the base bits
+    // and flies real drones with them.
     auto v = c.args.size() == 1 ? at::decode_int(c.args[0]) : std::nullopt;
-    if (v && (*v & at::kRefBase) == at::kRefBase) handle_ref(*v);
+    if (v) handle_ref(*v);
     else ++stats_.malformed;
   } else if (c.name == "PCMD") {
-    if (auto p = at::decode_pcmd(c)) pcmd_ = *p;
-    else ++stats_.malformed;
+    if (auto p = at::decode_pcmd(c)) {
+      bool clamped = false;
+      for (float* f : {&p->roll, &p->pitch, &p->gaz, &p->yaw}) {
+        clamped = clamped || *f < -1.0f || *f > 1.0f;
+        *f = std::clamp(*f, -1.0f, 1.0f);
+      }
+      if (clamped) ++stats_.pcmd_clamped;
+      pcmd_ = *p;
+    } else {
+      ++stats_.malformed;
+    }
   } else if (c.name == "FTRIM") {
     if (control_ == navdata::ControlState::Landed) ++trims_;
   } else if (c.name == "CONFIG") {
@@ -140,10 +163,21 @@ void ArDroneEmulator::handle_ref(int32_t value) {
     if (emergency_) control_ = S::Landed;  // motors cut, wherever it was
   }
   emergency_bit_ = emergency_bit;
-  if (emergency_) return;
+  if (emergency_) {
+    takeoff_bit_ = (value & at::kRefTakeoffBit) != 0;
+    return;
+  }
   const bool takeoff = (value & at::kRefTakeoffBit) != 0;
-  if (takeoff && control_ == S::Landed) control_ = S::TakingOff;
-  else if (!takeoff && airborne(control_) && control_ != S::Landing) control_ = S::Landing;
+  const bool rising = takeoff && !takeoff_bit_;
+  takeoff_bit_ = takeoff;
+  // Take-off needs the bit to rise: a client still holding it after a landing the drone made
+  // by itself (link loss, emergency) must clear it first, as the SDK's start toggle does.
+  if (takeoff && control_ == S::Landed) {
+    if (rising) control_ = S::TakingOff;
+    else ++stats_.takeoffs_held;
+  } else if (!takeoff && airborne(control_) && control_ != S::Landing) {
+    control_ = S::Landing;
+  }
 }
 
 void ArDroneEmulator::handle_config(const at::Parsed& c) {
@@ -152,7 +186,16 @@ void ArDroneEmulator::handle_config(const at::Parsed& c) {
     return;
   }
   ++stats_.config_commands;
+  if (auto why = settings_.set(c.args[0], c.args[1])) {
+    // Stricter than the firmware, which takes any value: not acknowledged, so the client
+    // times out instead of flying with a limit the guide says may cause instability.
+    ++stats_.config_rejected;
+    last_config_error_ = *why;
+    return;
+  }
   if (c.args[0] == "general:navdata_demo") demo_mode_ = c.args[1] == "TRUE";
+  const DroneLimits l = settings_.limits();
+  airframe_->set_limits({l.max_tilt, l.max_vertical_speed, l.max_yaw_rate});
   ack_pending_ = true;
 }
 
@@ -166,25 +209,30 @@ AirframeCommand ArDroneEmulator::airframe_command() const {
   } else if (control_ == S::Landing) {
     cmd.hover = false;
     cmd.gaz = -config_.landing_gaz;
-  } else if (control_ == S::Flying && !watchdog_ && !com_lost_) {
+  } else if (control_ == S::Flying && !stale_ && !com_lost_) {
     cmd.hover = false;
     cmd.roll = pcmd_.roll;
     cmd.pitch = pcmd_.pitch;
     cmd.gaz = pcmd_.gaz;
     cmd.yaw = pcmd_.yaw;
   }
+  // control:altitude_max: the firmware does not climb above it. The climb fades out over the
+  // last kCeilingApproach metres so the vertical lag does not carry it far past.
+  const double below = settings_.limits().altitude_max - (airframe_->state().position.z() - config_.start_position.z());
+  if (control_ == S::Flying && cmd.gaz > 0) cmd.gaz *= std::clamp(below / kCeilingApproach, 0.0, 1.0);
   return cmd;
 }
 
 void ArDroneEmulator::update_flight(double, double dt) {
   using S = navdata::ControlState;
   if (control_ == S::Flying || control_ == S::Hovering)
-    control_ = pcmd_.progressive && !watchdog_ && !com_lost_ ? S::Flying : S::Hovering;
+    control_ = pcmd_.progressive && !stale_ && !com_lost_ ? S::Flying : S::Hovering;
   const AirframeCommand cmd = airframe_command();
   // Bounded: dt <= kMaxCatchUp, so at most kMaxCatchUp / kMaxAirframeStep steps.
   for (double left = dt; left > 1e-12; left -= kMaxAirframeStep) airframe_->step(std::min(left, kMaxAirframeStep), cmd);
   const AirframeState s = airframe_->state();
-  if (control_ == S::TakingOff && s.position.z() - config_.start_position.z() >= config_.takeoff_altitude)
+  const double climb_to = std::min(config_.takeoff_altitude, settings_.limits().altitude_max);
+  if (control_ == S::TakingOff && s.position.z() - config_.start_position.z() >= climb_to)
     control_ = S::Hovering;
   if (control_ == S::Landing && s.on_ground) control_ = S::Landed;
   if (cmd.motors_on) battery_ = std::max(0.0, battery_ - config_.battery_drain_per_s * dt);
@@ -210,6 +258,7 @@ void ArDroneEmulator::send_navdata(double now) {
     p.demo = d;
   }
   nav_socket_.send_to(*client_, navdata::encode(p));
+  if (sent_.size() < config_.max_log) sent_.push_back(p);
   ++stats_.navdata_sent;
   last_navdata_ = now;
 }

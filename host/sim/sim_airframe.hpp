@@ -16,6 +16,8 @@ class SimAirframe final : public hw::Airframe {
   void reset(const Eigen::Vector3d& position, double yaw) override;
   void step(double dt, const hw::AirframeCommand& cmd) override;
   hw::AirframeState state() const override;
+  void set_limits(const hw::AirframeLimits& limits) override;
+  hw::AirframeLimits limits() const override { return {p_.max_tilt, p_.max_vertical_speed, p_.max_yaw_rate}; }
 
  private:
   void substep(double dt, const hw::AirframeCommand& cmd);

@@ -23,10 +23,21 @@ struct AirframeState {
   bool on_ground = true;
 };
 
+// What a PCMD of 1 means: the drone's configured control:euler_angle_max, control_vz_max and
+// control_yaw, in SI units.
+struct AirframeLimits {
+  double max_tilt = 0.21;           // rad
+  double max_vertical_speed = 0.7;  // m/s
+  double max_yaw_rate = 1.75;       // rad/s
+};
+
 class Airframe {
  public:
   virtual ~Airframe() = default;
   virtual void reset(const Eigen::Vector3d& position, double yaw) = 0;
+  // The emulator calls this when AT*CONFIG changes a limit; the flight state carries on.
+  virtual void set_limits(const AirframeLimits& limits) = 0;
+  virtual AirframeLimits limits() const = 0;
   // dt in seconds, > 0; implementations sub-step as they need.
   virtual void step(double dt, const AirframeCommand& cmd) = 0;
   virtual AirframeState state() const = 0;
@@ -51,6 +62,8 @@ class FirstOrderQuadrotor final : public Airframe {
   void reset(const Eigen::Vector3d& position, double yaw) override;
   void step(double dt, const AirframeCommand& cmd) override;
   AirframeState state() const override { return s_; }
+  void set_limits(const AirframeLimits& limits) override;
+  AirframeLimits limits() const override { return {p_.max_tilt, p_.max_vertical_speed, p_.max_yaw_rate}; }
 
  private:
   void substep(double dt, const AirframeCommand& cmd);

@@ -3,12 +3,16 @@
 // to whoever sent the last datagram there, and flies an Airframe. tick(now)-driven, no threads.
 // Several run at once on distinct 127.0.0.1 port pairs (real drones differ by IP instead).
 //
-// Firmware behaviour it reproduces: sequence numbers must increase (1 resets); navdata is
-// bootstrap (header only) until AT*CONFIG general:navdata_demo TRUE, then the ack bit is set
-// until AT*CTRL=<seq>,5,0; the COM watchdog bit is set after `watchdog_after` without
-// commands, makes the drone hover and is cleared only by AT*COMWDG; after `com_lost_after`
-// without commands an airborne drone lands; the REF emergency bit toggles emergency on its
-// rising edge (cutting the motors in flight).
+// Firmware behaviour it reproduces (each rule and its source: docs/hardware.md, "Emulator"):
+// sequence numbers 0..INT32_MAX, a lower one is ignored, a 1 or 2 s of silence resets the
+// count; AT*REF reads only bits 8 and 9 (the guide's base bits may be missing) and takes off
+// on a rising edge of bit 9 only; FTRIM with or without the trailing comma; navdata is
+// bootstrap (header only) until AT*CONFIG general:navdata_demo TRUE; every accepted
+// AT*CONFIG sets the ack bit until AT*CTRL=<seq>,5,0, and the control: limits are applied to
+// the airframe; the COM watchdog bit is set after `watchdog_after` without commands and
+// cleared only by AT*COMWDG, and the drone hovers while commands are stale, but a fresh
+// PCMD is obeyed whatever the bit; after `com_lost_after` without commands an airborne
+// drone lands; the REF emergency bit toggles emergency on its rising edge.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -17,6 +21,7 @@
 
 #include "dronecine_hw/airframe.hpp"
 #include "dronecine_hw/at_commands.hpp"
+#include "dronecine_hw/drone_config.hpp"
 #include "dronecine_hw/navdata.hpp"
 #include "dronecine_hw/udp_socket.hpp"
 
@@ -58,6 +63,10 @@ struct EmulatorStats {
   int ctrl_acks = 0;
   int watchdog_resets = 0;
   int watchdog_trips = 0;
+  int config_rejected = 0;    // a control: limit that was not a number or out of range (not acked)
+  int pcmd_clamped = 0;       // PCMD values outside [-1, 1], clamped
+  int takeoffs_held = 0;      // REF with bit 9 while landed, without the rising edge take-off needs
+  int sequence_resets = 0;    // the count restarted (a 1, or after com_lost_after of silence)
 };
 
 class ArDroneEmulator {
@@ -73,8 +82,14 @@ class ArDroneEmulator {
   bool demo_mode() const { return demo_mode_; }
   bool emergency() const { return emergency_; }
   bool trimmed() const { return trims_ > 0; }
+  const FirmwareSettings& settings() const { return settings_; }
+  AirframeLimits airframe_limits() const { return airframe_->limits(); }
+  // The sentence of the last AT*CONFIG refused (empty if none was).
+  const std::string& last_config_error() const { return last_config_error_; }
   AirframeState truth() const { return airframe_->state(); }
   const std::vector<ReceivedCommand>& log() const { return log_; }
+  // Every navdata packet sent, oldest first (the first max_log), to check what a client parsed.
+  const std::vector<navdata::Packet>& sent() const { return sent_; }
   const EmulatorStats& stats() const { return stats_; }
   // Test hook: stop answering (navdata and command handling), as a drone out of Wi-Fi range.
   void set_radio_silent(bool silent) { radio_silent_ = silent; }
@@ -83,6 +98,7 @@ class ArDroneEmulator {
   void receive_commands(double now);
   void receive_triggers();
   void handle(const at::Parsed& c, double now);
+  bool sequence_ok(uint32_t seq) const;
   void handle_ref(int32_t value);
   void handle_config(const at::Parsed& c);
   void update_flight(double now, double dt);
@@ -96,6 +112,10 @@ class ArDroneEmulator {
   navdata::ControlState control_ = navdata::ControlState::Landed;
   bool demo_mode_ = false, ack_pending_ = false, watchdog_ = false, com_lost_ = false;
   bool emergency_ = false, emergency_bit_ = false, radio_silent_ = false;
+  bool takeoff_bit_ = false;  // bit 9 of the last REF
+  bool stale_ = false;        // no command for watchdog_after: the drone hovers
+  FirmwareSettings settings_;
+  std::string last_config_error_;
   int trims_ = 0;
   at::Pcmd pcmd_;
   std::optional<uint32_t> last_seq_;
@@ -103,6 +123,7 @@ class ArDroneEmulator {
   uint32_t nav_sequence_ = 0;
   double battery_ = 100;
   std::vector<ReceivedCommand> log_;
+  std::vector<navdata::Packet> sent_;
   EmulatorStats stats_;
 };
 
