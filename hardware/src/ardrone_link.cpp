@@ -22,9 +22,17 @@ LinkConfig validated(LinkConfig c) {
   require_positive(c.trigger_resend_after, "trigger_resend_after");
   require_positive(c.link_loss_after, "link_loss_after");
   require_positive(c.config_retry, "config_retry");
+  require_positive(c.config_timeout, "config_timeout");
   require_positive(c.connect_timeout, "connect_timeout");
   require_positive(c.takeoff_timeout, "takeoff_timeout");
   require_positive(c.emergency_ack_timeout, "emergency_ack_timeout");
+  if (c.limits) {
+    try {
+      validate(*c.limits);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("LinkConfig.limits: ") + e.what());
+    }
+  }
   if (c.max_datagrams_per_tick < 1)
     throw std::invalid_argument("LinkConfig.max_datagrams_per_tick must be >= 1, got " +
                                 std::to_string(c.max_datagrams_per_tick));
@@ -41,6 +49,26 @@ bool after_config(LinkState s) {
 }
 
 }  // namespace
+
+SendGapSummary summarise_gaps(std::vector<double> gaps) {
+  SendGapSummary out;
+  if (gaps.empty()) return out;
+  out.count = static_cast<int>(gaps.size());
+  double sum = 0, sq = 0;
+  for (double g : gaps) {
+    sum += g;
+    sq += g * g;
+    if (g > 0.03 + kTimeSlack) ++out.over_30ms;
+  }
+  out.mean = sum / out.count;
+  out.stddev = std::sqrt(std::max(0.0, sq / out.count - out.mean * out.mean));
+  std::sort(gaps.begin(), gaps.end());
+  auto rank = [&](double q) { return gaps[std::min(gaps.size() - 1, static_cast<std::size_t>(q * (gaps.size() - 1) + 0.5))]; };
+  out.p50 = rank(0.5);
+  out.p99 = rank(0.99);
+  out.max = gaps.back();
+  return out;
+}
 
 const char* to_string(LinkState s) {
   switch (s) {
@@ -80,7 +108,7 @@ void ArDroneLink::connect(double now) {
   last_sequence_.reset();
   telemetry_ = Telemetry{};
   link_lost_ = false;
-  ack_sent_ = false;
+  configured_.reset();
   set_state(LinkState::Connecting, now);
   send_trigger(now);
 }
@@ -219,20 +247,16 @@ void ArDroneLink::advance_state(const navdata::Packet& p, double now) {
   }
   switch (state_) {
     case LinkState::Connecting:
-      queue_.add([this](uint32_t s) { return at::config_ids(s, config_.session_id, config_.user_id, config_.app_id); });
-      queue_.add([](uint32_t s) { return at::config(s, "general:navdata_demo", "TRUE"); });
-      last_config_ = now;
-      ack_sent_ = false;
+      config_entries_ = {{"general:navdata_demo", "TRUE"}};
+      if (config_.limits)
+        for (auto& e : config_entries(*config_.limits)) config_entries_.push_back(std::move(e));
+      config_index_ = 0;
+      config_step_ = ConfigStep::Clearing;
       set_state(LinkState::Configuring, now);
+      configure(p, now);
       break;
     case LinkState::Configuring:
-      if (p.state & navdata::kCommandAck) {
-        if (!ack_sent_) queue_.add([](uint32_t s) { return at::ctrl(s, at::kCtrlAckMode, 0); });
-        ack_sent_ = true;
-      } else if (ack_sent_ && p.demo) {
-        const bool up = major == navdata::ControlState::Flying || major == navdata::ControlState::Hovering;
-        set_state(up ? LinkState::Flying : LinkState::Landed, now);
-      }
+      configure(p, now);
       break;
     case LinkState::TakingOff:
       if (p.demo ? (major == navdata::ControlState::Flying || major == navdata::ControlState::Hovering) : flying_bit)
@@ -248,6 +272,63 @@ void ArDroneLink::advance_state(const navdata::Packet& p, double now) {
       break;
     default:
       break;
+  }
+}
+
+void ArDroneLink::send_config_entry(double now) {
+  const auto& [key, value] = config_entries_[config_index_];
+  queue_.add([this](uint32_t s) { return at::config_ids(s, config_.session_id, config_.user_id, config_.app_id); });
+  queue_.add([k = key, v = value](uint32_t s) { return at::config(s, k, v); });
+  last_config_ = now;
+}
+
+void ArDroneLink::send_ack(double now) {
+  queue_.add([](uint32_t s) { return at::ctrl(s, at::kCtrlAckMode, 0); });
+  last_ack_sent_ = now;
+}
+
+// One navdata packet's worth of the handshake. A bit still set from an earlier client is
+// cleared first, so the ack that follows a CONFIG is known to be for it.
+void ArDroneLink::configure(const navdata::Packet& p, double now) {
+  const bool ack = (p.state & navdata::kCommandAck) != 0;
+  const bool retry_due = now - std::max(last_config_, last_ack_sent_) + kTimeSlack >= config_.config_retry;
+  switch (config_step_) {
+    case ConfigStep::Clearing:
+      if (ack) {
+        if (last_ack_sent_ < state_since_ || retry_due) send_ack(now);
+        return;
+      }
+      config_since_ = now;
+      send_config_entry(now);
+      config_step_ = ConfigStep::WaitAck;
+      return;
+    case ConfigStep::WaitAck:
+      if (ack) {
+        send_ack(now);
+        config_step_ = ConfigStep::WaitClear;
+      } else if (retry_due) {
+        send_config_entry(now);
+      }
+      return;
+    case ConfigStep::WaitClear:
+      if (ack) {
+        if (retry_due) send_ack(now);
+        return;
+      }
+      if (config_index_ + 1 < config_entries_.size()) {
+        ++config_index_;
+        config_since_ = now;
+        send_config_entry(now);
+        config_step_ = ConfigStep::WaitAck;
+        return;
+      }
+      if (!p.demo) return;  // navdata_demo acknowledged; the demo stream is about to start
+      configured_ = config_.limits;
+      set_state(p.demo->major() == navdata::ControlState::Flying || p.demo->major() == navdata::ControlState::Hovering
+                    ? LinkState::Flying
+                    : LinkState::Landed,
+                now);
+      return;
   }
 }
 
@@ -272,20 +353,24 @@ void ArDroneLink::check_silence(double now) {
 
 void ArDroneLink::check_timeouts(double now) {
   const double in_state = now - state_since_;
-  if ((state_ == LinkState::Connecting || state_ == LinkState::Configuring) && in_state > config_.connect_timeout) {
-    fail(state_ == LinkState::Connecting
-             ? "no navdata from " + nav_to_.str() + " within " + std::to_string(config_.connect_timeout) + " s"
-             : "navdata_demo configuration not acknowledged by " + at_to_.str() + " within " +
-                   std::to_string(config_.connect_timeout) + " s",
+  if (state_ == LinkState::Connecting && in_state > config_.connect_timeout) {
+    fail("no navdata from " + nav_to_.str() + " within " + std::to_string(config_.connect_timeout) + " s", now);
+    return;
+  }
+  if (state_ == LinkState::Configuring && config_step_ != ConfigStep::Clearing &&
+      now - config_since_ > config_.config_timeout) {
+    const auto& [key, value] = config_entries_[config_index_];
+    fail("AT*CONFIG " + key + " = \"" + value + "\" not acknowledged by " + at_to_.str() + " within " +
+             std::to_string(config_.config_timeout) + " s" +
+             (config_step_ == ConfigStep::WaitClear ? " (its ack bit did not clear after AT*CTRL=5,0)" : ""),
          now);
     return;
   }
-  if (state_ == LinkState::Configuring && now - last_config_ + kTimeSlack >= config_.config_retry &&
-      !(telemetry_.state_bits & navdata::kCommandAck)) {
-    queue_.add([this](uint32_t s) { return at::config_ids(s, config_.session_id, config_.user_id, config_.app_id); });
-    queue_.add([](uint32_t s) { return at::config(s, "general:navdata_demo", "TRUE"); });
-    last_config_ = now;
-    ack_sent_ = false;
+  if (state_ == LinkState::Configuring && config_step_ == ConfigStep::Clearing && in_state > config_.connect_timeout) {
+    fail("the drone at " + at_to_.str() + " kept its command-ack bit set through AT*CTRL=5,0 for " +
+             std::to_string(config_.connect_timeout) + " s",
+         now);
+    return;
   }
   if (state_ == LinkState::TakingOff && in_state > config_.takeoff_timeout) {
     last_error_ = "take-off not confirmed by navdata within " + std::to_string(config_.takeoff_timeout) + " s; landing";
@@ -311,7 +396,12 @@ void ArDroneLink::flush(double now) {
     ++stats_.datagrams_sent;
   }
   stats_.commands_sent += count;
-  if (last_send_ >= 0 && now - last_send_ > config_.keepalive_max + kTimeSlack) ++stats_.late_sends;
+  if (last_send_ >= 0) {
+    const double gap = now - last_send_;
+    if (gap > config_.keepalive_max + kTimeSlack) ++stats_.late_sends;
+    stats_.max_send_gap = std::max(stats_.max_send_gap, gap);
+    if (send_gaps_.size() < kMaxGapsKept) send_gaps_.push_back(gap);
+  }
   last_send_ = now;
 }
 

@@ -318,3 +318,128 @@ TEST(LinkEmulator, AltitudeIsMeasuredFromTheFloorItStartsOn) {
   ASSERT_TRUE(r.run_until([&] { return r.link.state() == LinkState::Landed; }, 10.0));
   EXPECT_NEAR(r.emu.truth().position.z(), 0.5, 1e-9) << "it lands on its floor, not at z = 0";
 }
+
+TEST(LinkEmulator, LimitsAreConfiguredOneAcknowledgementAtATime) {
+  EmulatorConfig ec;
+  FakeClock clock;
+  ArDroneEmulator emu(ec);
+  LinkConfig lc = link_to(emu);
+  DroneLimits want;
+  want.max_tilt = 0.25;
+  want.max_vertical_speed = 1.0;
+  want.max_yaw_rate = 2.0;
+  want.altitude_max = 2.5;
+  lc.limits = want;
+  ArDroneLink link(lc);
+  link.connect(clock.now());
+  for (int i = 0; i < 400 && link.state() != LinkState::Landed && link.state() != LinkState::Failed; ++i) {
+    clock.advance(kDt);
+    link.tick(clock.now());
+    emu.tick(clock.now());
+  }
+  ASSERT_EQ(link.state(), LinkState::Landed) << link.last_error();
+  ASSERT_TRUE(link.configured_limits());
+  EXPECT_NEAR(emu.airframe_limits().max_tilt, 0.25, 1e-6);
+  EXPECT_NEAR(emu.airframe_limits().max_vertical_speed, 1.0, 1e-9);
+  EXPECT_NEAR(emu.airframe_limits().max_yaw_rate, 2.0, 1e-6);
+  EXPECT_NEAR(emu.settings().limits().altitude_max, 2.5, 1e-9);
+  EXPECT_EQ(emu.settings().get("control:outdoor"), "FALSE");
+  // In the log: each CONFIG (after its CONFIG_IDS) is followed by the CTRL ack before the
+  // next CONFIG, in the order outdoor flag first (it reloads the others), then the limits.
+  std::vector<std::string> keys;
+  bool acked = true;
+  for (const auto& r : emu.log()) {
+    if (r.command.name == "CONFIG") {
+      EXPECT_TRUE(acked) << "CONFIG " << r.command.args[0] << " sent before the previous one was acknowledged";
+      keys.push_back(r.command.args[0]);
+      acked = false;
+    } else if (r.command.name == "CTRL" && !r.command.args.empty() && r.command.args[0] == "5") {
+      acked = true;
+    }
+    EXPECT_TRUE(r.accepted);
+  }
+  EXPECT_EQ(keys, (std::vector<std::string>{"general:navdata_demo", "control:outdoor", "control:euler_angle_max",
+                                            "control:control_vz_max", "control:control_yaw", "control:altitude_max"}));
+  EXPECT_EQ(emu.stats().config_rejected, 0);
+}
+
+TEST(LinkEmulator, OutOfRangeLimitsAreRefusedBeforeAnythingIsSent) {
+  LinkConfig lc;
+  lc.drone_ip = lc.local_ip = "127.0.0.1";
+  DroneLimits l;
+  l.max_vertical_speed = 3.0;
+  lc.limits = l;
+  try {
+    ArDroneLink link(lc);
+    FAIL() << "3 m/s was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_vertical_speed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("control:control_vz_max"), std::string::npos) << e.what();
+  }
+}
+
+// A drone that answers navdata but acknowledges only general:navdata_demo: the first limit
+// times out with an error naming it.
+TEST(LinkEmulator, AnUnacknowledgedLimitFailsTheLinkNamingIt) {
+  FakeClock clock;
+  UdpSocket drone_at(Endpoint{"127.0.0.1", 0}), drone_nav(Endpoint{"127.0.0.1", 0});
+  LinkConfig c;
+  c.drone_ip = c.local_ip = "127.0.0.1";
+  c.at_port = drone_at.local_port();
+  c.navdata_port = drone_nav.local_port();
+  c.config_timeout = 1.0;
+  c.limits = DroneLimits{};
+  ArDroneLink link(c);
+  link.connect(clock.now());
+  std::optional<Endpoint> client;
+  bool ack = false, demo = false;
+  uint32_t seq = 0;
+  int configs = 0;
+  for (int i = 0; i < 500 && link.state() != LinkState::Failed; ++i) {
+    clock.advance(kDt);
+    link.tick(clock.now());
+    while (auto t = drone_nav.receive()) client = t->from;
+    while (auto d = drone_at.receive()) {
+      const std::string text(d->bytes.begin(), d->bytes.end());
+      for (const auto& cmd : at::parse_datagram(text)) {
+        if (cmd.name == "CONFIG") {
+          ++configs;
+          if (cmd.args[0] == "general:navdata_demo") ack = demo = true;
+        }
+        if (cmd.name == "CTRL") ack = false;
+      }
+    }
+    if (client && i % 5 == 0) {
+      navdata::Packet p;
+      p.sequence = ++seq;
+      p.state = static_cast<uint32_t>(demo ? navdata::kNavdataDemo : navdata::kNavdataBootstrap) |
+                (ack ? static_cast<uint32_t>(navdata::kCommandAck) : 0u);
+      if (demo) p.demo = navdata::Demo{};
+      drone_nav.send_to(*client, navdata::encode(p));
+    }
+  }
+  ASSERT_EQ(link.state(), LinkState::Failed);
+  EXPECT_NE(link.last_error().find("control:outdoor"), std::string::npos) << link.last_error();
+  EXPECT_NE(link.last_error().find("not acknowledged"), std::string::npos) << link.last_error();
+  EXPECT_GE(configs, 3) << "the unanswered CONFIG is re-sent before giving up";
+  EXPECT_FALSE(link.configured_limits());
+}
+
+TEST(LinkEmulator, SendGapsAreRecordedAndSummarised) {
+  Rig r;
+  ASSERT_TRUE(r.connect());
+  r.run_for(1.0);
+  r.link_paused = true;
+  r.run_for(0.05);
+  r.link_paused = false;
+  r.run_for(0.2);
+  const auto s = summarise_gaps(r.link.send_gaps());
+  EXPECT_GT(s.count, 50);
+  EXPECT_EQ(s.over_30ms, 1);
+  EXPECT_EQ(r.link.stats().late_sends, 1);
+  EXPECT_GE(s.max, 0.04 - 1e-9);  // the pause plus up to two 10 ms ticks around it
+  EXPECT_LE(s.max, 0.08 + 1e-9);
+  EXPECT_NEAR(r.link.stats().max_send_gap, s.max, 1e-12);
+  EXPECT_LE(s.p50, 0.02 + 1e-9);
+  EXPECT_GE(s.p99, s.p50);
+}

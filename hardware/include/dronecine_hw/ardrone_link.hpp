@@ -9,9 +9,11 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dronecine_hw/at_commands.hpp"
 #include "dronecine_hw/command_queue.hpp"
+#include "dronecine_hw/drone_config.hpp"
 #include "dronecine_hw/navdata.hpp"
 #include "dronecine_hw/udp_socket.hpp"
 
@@ -29,12 +31,16 @@ struct LinkConfig {
   double keepalive_max = 0.03;          // a gap above this is counted in LinkStats::late_sends
   double trigger_resend_after = 0.25;   // navdata silence that makes us re-send the trigger
   double link_loss_after = 1.0;         // navdata silence that counts as link loss (lands)
-  double config_retry = 0.5;            // re-send the navdata_demo config if not acknowledged
-  double connect_timeout = 5.0;         // Connecting/Configuring longer than this -> Failed
+  double config_retry = 0.5;            // re-send an AT*CONFIG (or CTRL ack) the drone did not answer
+  double config_timeout = 2.0;          // one AT*CONFIG not acknowledged in this long -> Failed
+  double connect_timeout = 5.0;         // Connecting longer than this -> Failed
   double takeoff_timeout = 6.0;         // the drone's own take-off takes about 3-5 s
   double emergency_ack_timeout = 1.0;
   int max_datagrams_per_tick = 64;      // bounds the receive loop
   std::string session_id = "00000000", user_id = "00000000", app_id = "00000000";
+  // Sent after general:navdata_demo, each acknowledged before the next (nullopt: the drone
+  // keeps whatever it was last set to). The controller's design model should be these values.
+  std::optional<DroneLimits> limits;
 };
 
 enum class LinkState { Idle, Connecting, Configuring, Landed, TakingOff, Flying, Landing, Emergency, Failed };
@@ -68,7 +74,16 @@ struct LinkStats {
   int watchdog_resets = 0;  // AT*COMWDG sent because the drone's watchdog bit was set
   int late_sends = 0;       // AT gaps above keepalive_max (the caller ticked too slowly)
   int link_losses = 0;
+  double max_send_gap = 0;  // s, the longest time between two AT datagrams
 };
+
+// The gaps between successive AT datagrams, for the send loop's jitter.
+struct SendGapSummary {
+  int count = 0;
+  double mean = 0, stddev = 0, p50 = 0, p99 = 0, max = 0;  // s
+  int over_30ms = 0;
+};
+SendGapSummary summarise_gaps(std::vector<double> gaps);
 
 class ArDroneLink {
  public:
@@ -92,14 +107,22 @@ class ArDroneLink {
   bool link_lost() const { return link_lost_; }
   const Telemetry& telemetry() const { return telemetry_; }
   const LinkStats& stats() const { return stats_; }
+  // Seconds between successive AT datagrams, oldest first (the first kMaxGapsKept).
+  const std::vector<double>& send_gaps() const { return send_gaps_; }
+  static constexpr std::size_t kMaxGapsKept = 1 << 20;
   const std::string& last_error() const { return last_error_; }
   const LinkConfig& config() const { return config_; }
+  // The limits the drone acknowledged (nullopt until every one was, or if none were asked).
+  const std::optional<DroneLimits>& configured_limits() const { return configured_; }
   uint16_t local_port() const { return socket_.local_port(); }
 
  private:
   void receive_navdata(double now);
   void accept(const navdata::Packet& p, double now);
   void advance_state(const navdata::Packet& p, double now);
+  void configure(const navdata::Packet& p, double now);
+  void send_config_entry(double now);
+  void send_ack(double now);
   void check_silence(double now);
   void check_timeouts(double now);
   void queue_periodic();
@@ -118,7 +141,15 @@ class ArDroneLink {
   double last_send_ = -1;
   double last_trigger_ = -1;
   double last_config_ = -1;
-  bool ack_sent_ = false;
+  // The AT*CONFIG handshake: every entry waits for the ack bit, answered by AT*CTRL=5,0,
+  // and for the bit to clear before the next one goes.
+  enum class ConfigStep { Clearing, WaitAck, WaitClear };
+  std::vector<std::pair<std::string, std::string>> config_entries_;
+  std::size_t config_index_ = 0;
+  ConfigStep config_step_ = ConfigStep::Clearing;
+  double config_since_ = 0;    // the current entry's first send
+  double last_ack_sent_ = -1;
+  std::optional<DroneLimits> configured_;
   bool trimmed_ = false;
   bool link_lost_ = false;
   bool emergency_seen_ = false;
@@ -126,6 +157,7 @@ class ArDroneLink {
   at::Pcmd pcmd_;
   Telemetry telemetry_;
   LinkStats stats_;
+  std::vector<double> send_gaps_;
   std::string last_error_;
 };
 
