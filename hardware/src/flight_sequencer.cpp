@@ -83,7 +83,7 @@ void FlightSequencer::land_all() {
 std::vector<DroneView> FlightSequencer::views(double now) const {
   std::vector<DroneView> v;
   for (std::size_t i = 0; i < links_.size(); ++i)
-    v.push_back({static_cast<int>(i), links_[i], tracker_.body({BodyKind::Drone, static_cast<uint32_t>(i)}, now)});
+    v.push_back({static_cast<int>(i), links_[i], tracker_.body({BodyKind::Drone, static_cast<uint32_t>(i)}, now), now});
   return v;
 }
 
@@ -121,7 +121,10 @@ void FlightSequencer::step_connecting(double now) {
 void FlightSequencer::supervise(double now) {
   const auto v = views(now);
   for (std::size_t i = 0; i < links_.size(); ++i) {
-    if (!links_[i]->airborne()) continue;
+    // A drone its link is landing because navdata stopped is still judged, so the link loss
+    // is a safety event like any other (the land is already on its way).
+    const bool lost_landing = links_[i]->link_lost() && links_[i]->state() == LinkState::Landing;
+    if (!links_[i]->airborne() && !lost_landing) continue;
     DroneObservation obs;
     obs.link_ok = !links_[i]->link_lost();
     obs.last_pose_time = tracker_.last_measured({BodyKind::Drone, static_cast<uint32_t>(i)});
@@ -129,7 +132,8 @@ void FlightSequencer::supervise(double now) {
       obs.position = v[i].pose->position;
       obs.velocity = v[i].pose->velocity;
     }
-    const SafetyDecision d = safety_.check(static_cast<int>(i), obs, now);
+    SafetyDecision d = safety_.check(static_cast<int>(i), obs, now);
+    if (d.reason == SafetyReason::LinkLost && !links_[i]->last_error().empty()) d.message += " (" + links_[i]->last_error() + ")";
     if (d.action != SafetyAction::Pass && (decisions_[i].reason != d.reason || decisions_[i].action != d.action)) {
       std::ostringstream line;
       line.precision(3);
@@ -141,6 +145,12 @@ void FlightSequencer::supervise(double now) {
   }
 }
 
+bool FlightSequencer::settled(double now) const {
+  for (const auto& v : views(now))
+    if (!v.pose || v.pose->velocity.norm() > config_.settle_speed) return false;
+  return true;
+}
+
 void FlightSequencer::step_takeoff(double now) {
   supervise(now);
   for (std::size_t i = 0; i < links_.size(); ++i) {
@@ -150,7 +160,7 @@ void FlightSequencer::step_takeoff(double now) {
                        "): " + links_[i]->last_error(),
                    now);
   }
-  if (all(LinkState::Flying)) enter(FlightPhase::Flying, now);
+  if (all(LinkState::Flying) && (settled(now) || now - phase_since_ > config_.takeoff_timeout / 2)) enter(FlightPhase::Flying, now);
   else if (now - phase_since_ > config_.takeoff_timeout)
     abort("not every drone took off within " + std::to_string(config_.takeoff_timeout) + " s", now);
 }
@@ -169,11 +179,22 @@ void FlightSequencer::step_flying(double now) {
     else SafetySupervisor::apply(decisions_[i], *links_[i], wanted[i].value_or(Motion{}));
     any_up = any_up || links_[i]->airborne();
   }
-  if (!any_up) abort("every drone left the air before the flight ended", now);
+  if (!any_up) abort("every drone left the air before the flight ended: " + why_down(), now);
   else if (now - phase_since_ >= config_.fly_duration) {
     land_all();
     enter(FlightPhase::Landing, now);
   }
+}
+
+std::string FlightSequencer::why_down() const {
+  std::string out;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i]->airborne()) continue;
+    if (!out.empty()) out += "; ";
+    out += "drone " + std::to_string(i) + " " + to_string(links_[i]->state());
+    if (!links_[i]->last_error().empty()) out += ": " + links_[i]->last_error();
+  }
+  return out;
 }
 
 void FlightSequencer::step_landing(double now) {

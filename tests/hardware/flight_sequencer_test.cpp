@@ -179,3 +179,31 @@ TEST(FlightSequencer, MissingDroneAbortsWithItsName) {
   EXPECT_EQ(seq.phase(), FlightPhase::Aborted);
   EXPECT_NE(seq.error().find("drone 0"), std::string::npos) << seq.error();
 }
+
+// The radio drops mid-flight: the link lands the drone, and the flight's record says so.
+TEST(FlightSequencer, LinkLossIsASafetyEventAndTheAbortNamesIt) {
+  Fleet f(1, short_flight(20.0));
+  f.seq->start(f.clock.now());
+  for (int i = 0; i < 1000 && f.seq->phase() != FlightPhase::Flying; ++i) {
+    f.clock.advance(kDt);
+    f.tracker->poll(f.clock.now());
+    f.seq->tick(f.clock.now());
+    f.emus[0]->tick(f.clock.now());
+  }
+  ASSERT_EQ(f.seq->phase(), FlightPhase::Flying);
+  f.emus[0]->set_radio_silent(true);
+  for (int i = 0; i < 100; ++i) {  // 2 s of silence
+    f.clock.advance(kDt);
+    f.tracker->poll(f.clock.now());
+    f.seq->tick(f.clock.now());
+    f.emus[0]->tick(f.clock.now());
+  }
+  f.emus[0]->set_radio_silent(false);
+  ASSERT_TRUE(f.run(30.0));
+  EXPECT_EQ(f.seq->phase(), FlightPhase::Aborted);
+  bool link_event = false;
+  for (const auto& e : f.seq->safety_events()) link_event = link_event || e.find("link-lost") != std::string::npos;
+  EXPECT_TRUE(link_event) << "no link-lost safety event";
+  EXPECT_NE(f.seq->error().find("link lost"), std::string::npos) << f.seq->error();
+  EXPECT_TRUE(f.emus[0]->truth().on_ground);
+}

@@ -20,6 +20,7 @@ struct SequencerConfig {
   double connect_timeout = 6.0;  // s for every link to reach Landed (connected, configured)
   double trim_settle = 0.3;      // s between AT*FTRIM and take-off (the drone must be still)
   double takeoff_timeout = 10.0; // s for every drone to report flying
+  double settle_speed = 0.1;     // m/s: Flying starts once every tracked drone is this still
   double fly_duration = 5.0;     // s in the Flying phase before landing
   double land_timeout = 15.0;    // s for every drone to touch down
 };
@@ -32,6 +33,7 @@ struct DroneView {
   int index = 0;
   const ArDroneLink* link = nullptr;
   std::optional<TrackedBody> pose;  // latency-compensated, nullopt if never tracked
+  double now = 0;                   // local clock time of the view (for navdata's age)
 };
 
 // Returns one wanted motion per drone (nullopt = hover). t is seconds since Flying began.
@@ -69,6 +71,8 @@ class FlightSequencer {
   bool all(LinkState s) const;
   bool any_failed() const;
   void land_all();
+  std::string why_down() const;
+  bool settled(double now) const;  // every drone tracked and slower than settle_speed  // "drone i STATE: last error" for each drone not airborne
 
   std::vector<ArDroneLink*> links_;
   SafetySupervisor& safety_;
