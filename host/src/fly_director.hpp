@@ -21,6 +21,28 @@ namespace host {
 
 namespace hw = dronecine::hw;
 
+// The drone's roll and pitch now, for the LQR's tilt state. navdata_demo comes at 15 Hz, so
+// its attitude is up to 67 ms old: a delay inside the loop the LQR closes around the 0.15 s
+// attitude lag (docs/hardware.md, "the pitch saturation"). Between packets the estimate
+// follows the controller's first-order attitude model under the commands sent; each packet
+// resets it, advanced from its arrival to now.
+class AttitudeEstimator {
+ public:
+  // max_tilt: rad at command 1 (the configured control:euler_angle_max); tau: s, > 0.
+  AttitudeEstimator(double max_tilt, double tau);
+  // The roll and pitch commands (fractions, SDK signs) in force from `now` on.
+  void commanded(double roll, double pitch, double now);
+  // roll, pitch (rad, SDK signs) at `now`, from the link's latest navdata.
+  std::pair<double, double> at(const hw::Telemetry& navdata, double now);
+
+ private:
+  void advance(double now);
+  double max_tilt_, tau_;
+  double roll_ = 0, pitch_ = 0, time_ = 0;
+  double cmd_roll_ = 0, cmd_pitch_ = 0;
+  double packet_ = -1;  // received_at of the navdata packet last used
+};
+
 // One tick of scenario time t (seconds since Flying began) lasting dt (> 0) seconds.
 // drones[k].index is the ScenarioRun drone it is; a drone without a pose this tick is not
 // tracked (ScenarioRun keeps its last state) and gets nullopt, which the sequencer turns into
@@ -29,8 +51,21 @@ std::vector<std::optional<hw::Motion>> director_motions(ScenarioRun& run, double
                                                         const std::vector<hw::DroneView>& drones);
 
 // The FlightSequencer's director for `run` (which must outlive it): director_motions() with
-// dt the time since its previous call (the first one: since Flying began), at least 1 ms.
+// dt the time since its previous call (the first one: since Flying began), at least 1 ms,
+// and each drone's tilt from an AttitudeEstimator on its controller's model.
 hw::Director make_director(ScenarioRun& run);
+
+// director_motions() in its two halves, for a caller that must not hold its links while the
+// director plans: the drones' states (reads the links' navdata), then, from the commands
+// ScenarioRun::step_external() made of them, the motions.
+// With `tilt` (one per drone of `run`) the states' roll and pitch are estimated now.
+std::vector<std::optional<dc_drone_state>> director_states(ScenarioRun& run, const std::vector<hw::DroneView>& drones,
+                                                           std::vector<AttitudeEstimator>* tilt = nullptr);
+std::vector<std::optional<hw::Motion>> director_commands(const std::vector<std::optional<dc_command>>& commands,
+                                                         const std::vector<hw::DroneView>& drones,
+                                                         std::vector<AttitudeEstimator>* tilt = nullptr);
+// One estimator per drone of `run`, on its controller's attitude model.
+std::vector<AttitudeEstimator> attitude_estimators(ScenarioRun& run);
 
 // The tracked pose and navdata attitude of one drone as the director's dc_drone_state:
 // yaw from the body's forward axis (+Y of the body is the camera's view), roll and pitch
@@ -48,7 +83,13 @@ Eigen::Vector3d emulator_start(const hw::SafetyConfig& fence, int i);
 // ports. It flies the simulator's quadrotor (sim::SimAirframe with the controller's design
 // model, as `run` does), or with first_order the emulator's own simpler airframe.
 std::unique_ptr<hw::ArDroneEmulator> make_emulator(const hw::SafetyConfig& fence, int i, bool first_order = false);
-// The link to an emulator on loopback.
-hw::LinkConfig loopback_link(const hw::ArDroneEmulator& emulator);
+// The link to an emulator on loopback, configuring `limits` if given.
+hw::LinkConfig loopback_link(const hw::ArDroneEmulator& emulator, std::optional<hw::DroneLimits> limits = std::nullopt);
+
+// What drone i of `run` is configured to (AT*CONFIG): its controller's design limits, so the
+// LQR's model is what the drone flies; the ceiling is the fence's height above the floor
+// (no limit above 5 m, where the fence alone bounds it). A drone beyond the scenario's list
+// takes the first drone's settings.
+hw::DroneLimits drone_limits(ScenarioRun& run, int i, const hw::SafetyConfig& fence, bool outdoor);
 
 }  // namespace host

@@ -42,6 +42,7 @@ double dist(const Eigen::Vector3d& a, const dc_vec3& b) { return std::hypot(a.x(
 struct FlyingTrace {
   int ticks = 0;           // Flying ticks
   int commanded = 0;       // ... in which the director's motion passed the supervisor
+  int pitch_saturated = 0; // ... in which the director asked for full pitch
   double first_distance = -1, last_distance = -1, min_distance = INFINITY;  // truth to viewpoint
 };
 
@@ -69,7 +70,7 @@ struct EmulatedFlight {
     std::vector<hw::ArDroneLink*> lp;
     for (int i = 0; i < static_cast<int>(run.drones().size()); ++i) {
       emulators.push_back(make_emulator(fence, i, first_order));
-      links.push_back(std::make_unique<hw::ArDroneLink>(loopback_link(*emulators.back())));
+      links.push_back(std::make_unique<hw::ArDroneLink>(loopback_link(*emulators.back(), drone_limits(run, i, fence, false))));
       raw.push_back(emulators.back().get());
       lp.push_back(links.back().get());
     }
@@ -107,6 +108,7 @@ struct EmulatedFlight {
       if (samples.empty()) continue;
       ++tr.ticks;
       tr.commanded += seq->commands()[i].has_value();
+      tr.pitch_saturated += seq->commands()[i] && std::abs(seq->commands()[i]->pitch) >= 0.999;
       const double d = dist(emulators[i]->truth().position, samples.back().out.viewpoint);
       if (tr.first_distance < 0) tr.first_distance = d;
       tr.last_distance = d;
@@ -158,6 +160,12 @@ void expect_clean_flight(EmulatedFlight& f) {
     ASSERT_GT(tr.ticks, 0);
     EXPECT_NEAR(tr.ticks, f.cfg.fly_duration / kPeriod, 2);
     EXPECT_EQ(tr.commanded, tr.ticks) << "the director's commands reached the drone";
+    // default.json's master: 211 of 376 while Flying began with the drone still climbing out
+    // of its take-off and the LQR's tilt state was navdata 15 Hz old; 74 with both fixed.
+    // What remains is the first plan: from the fence corner its path doubles back through
+    // the roadmap (docs/hardware.md, "The pitch saturation").
+    std::printf("[ note     ] %s: pitch saturated on %d of %d flying ticks\n", d.name.c_str(), tr.pitch_saturated, tr.ticks);
+    EXPECT_LT(tr.pitch_saturated, tr.ticks / 3);
     EXPECT_EQ(static_cast<int>(d.samples.size()), tr.ticks) << "one director sample per Flying tick";
     // Plan statuses. A master plans to the viewpoint its request asks for, in free space:
     // every plan it made is exact. A slave's viewpoint is a library framing the coordinator
