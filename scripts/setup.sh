@@ -5,7 +5,8 @@ set -euo pipefail
 PKGS=(build-essential cmake ninja-build ccache pkg-config git
       libeigen3-dev libfcl-dev libembree-dev libassimp-dev coinor-libipopt-dev
       libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libstb-dev
-      mono-mcs mono-runtime libmono-system-core4.0-cil)
+      mono-mcs mono-runtime libmono-system-core4.0-cil
+      nodejs)  # the AR.Drone interop suite runs node-ar-drone (tests/interop)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -15,4 +16,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# npm for the interop suite's `npm install ar-drone`. Debian's nodejs lacks it; NodeSource's
+# nodejs bundles it (and conflicts with Debian's npm), so install it only when missing.
+if ! command -v npm > /dev/null; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends npm
 fi

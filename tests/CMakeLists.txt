@@ -19,7 +19,7 @@ foreach(dir ${DC_TEST_DIRS})
     DC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   if(name STREQUAL "api")
     target_link_libraries(test_${name} PRIVATE dronecine GTest::gtest GTest::gtest_main)
-  elseif(name STREQUAL "host")
+  elseif(name STREQUAL "host" OR name STREQUAL "interop")
     target_link_libraries(test_${name} PRIVATE dronecine_hostlib GTest::gtest GTest::gtest_main)
   elseif(name STREQUAL "sim" OR name STREQUAL "hardware")
     target_link_libraries(test_${name} PRIVATE dronecine dronecine_sim dronecine_hardware dronecine_core GTest::gtest GTest::gtest_main)
@@ -29,6 +29,17 @@ foreach(dir ${DC_TEST_DIRS})
   add_test(NAME ${name} COMMAND test_${name} --gtest_brief=1)
   set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+
+# The interop suite's client, node-ar-drone, from the npm registry into the build folder.
+# Without node or the registry it is left out and the suite skips with the reason.
+if(TARGET test_interop)
+  target_compile_definitions(test_interop PRIVATE DC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_test(NAME interop_npm_install
+    COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_BINARY_DIR}/interop -P ${CMAKE_CURRENT_SOURCE_DIR}/interop/install_ar_drone.cmake)
+  set_tests_properties(interop_npm_install PROPERTIES FIXTURES_SETUP ar_drone_npm TIMEOUT 300)
+  set_tests_properties(interop PROPERTIES FIXTURES_REQUIRED ar_drone_npm TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "DC_INTEROP_SKIPPED")
+endif()
 
 if(DC_BUILD_BENCH)
   add_subdirectory(bench)

@@ -1,0 +1,30 @@
+# cmake -DDIR=<build>/interop -P install_ar_drone.cmake
+# Installs node-ar-drone (npm `ar-drone`, pinned to 0.3.3, the version the interop suite was
+# written against) into DIR. Never fails the build: without node, npm or the registry it
+# writes the reason to DIR/install.log and the interop suite skips with it.
+set(version 0.3.3)
+file(MAKE_DIRECTORY ${DIR})
+set(pkg ${DIR}/node_modules/ar-drone/package.json)
+if(EXISTS ${pkg})
+  file(READ ${pkg} json)
+  if(json MATCHES "\"version\": *\"${version}\"")
+    file(WRITE ${DIR}/install.log "ar-drone ${version} already installed\n")
+    return()
+  endif()
+endif()
+find_program(NPM npm)
+find_program(NODE node)
+if(NOT NPM OR NOT NODE)
+  file(WRITE ${DIR}/install.log "node or npm not found on PATH\n")
+  message(STATUS "interop: node or npm not found; the interop suite will be skipped")
+  return()
+endif()
+execute_process(COMMAND ${NPM} install --prefix ${DIR} --no-audit --no-fund --no-save ar-drone@${version}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 240)
+if(NOT rc EQUAL 0)
+  file(WRITE ${DIR}/install.log "npm install ar-drone@${version} failed (${rc}): ${err}\n")
+  message(STATUS "interop: npm install failed; the interop suite will be skipped: ${err}")
+  return()
+endif()
+file(WRITE ${DIR}/install.log "installed ar-drone ${version}\n")
+message(STATUS "interop: installed ar-drone ${version} into ${DIR}")
