@@ -29,12 +29,7 @@ FirstOrderQuadrotor::FirstOrderQuadrotor(FirstOrderQuadrotorParams p) : p_(p) {
 }
 
 void FirstOrderQuadrotor::set_limits(const AirframeLimits& l) {
-  for (double v : {l.max_tilt, l.max_vertical_speed, l.max_yaw_rate})
-    if (!std::isfinite(v) || v <= 0)
-      throw std::invalid_argument("FirstOrderQuadrotor::set_limits: every limit must be positive, got " + std::to_string(v));
-  p_.max_tilt = l.max_tilt;
-  p_.max_vertical_speed = l.max_vertical_speed;
-  p_.max_yaw_rate = l.max_yaw_rate;
+  apply_limits(l, p_, "FirstOrderQuadrotor::set_limits");
 }
 
 void FirstOrderQuadrotor::reset(const Eigen::Vector3d& position, double yaw) {

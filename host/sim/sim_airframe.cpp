@@ -30,12 +30,7 @@ void SimAirframe::reset(const Eigen::Vector3d& position, double yaw) {
 }
 
 void SimAirframe::set_limits(const hw::AirframeLimits& l) {
-  for (double v : {l.max_tilt, l.max_vertical_speed, l.max_yaw_rate})
-    if (!std::isfinite(v) || v <= 0)
-      throw std::invalid_argument("SimAirframe::set_limits: every limit must be positive, got " + std::to_string(v));
-  p_.max_tilt = l.max_tilt;
-  p_.max_vertical_speed = l.max_vertical_speed;
-  p_.max_yaw_rate = l.max_yaw_rate;
+  hw::apply_limits(l, p_, "SimAirframe::set_limits");
   // The quadrotor keeps its state; only what a command of 1 means changes.
   quad_ = Quadrotor(p_, quad_.state());
 }

@@ -3,6 +3,9 @@
 // protocol to be exercised standalone; the host's simulator quadrotor can implement Airframe
 // to replace it.
 #include <Eigen/Core>
+#include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace dronecine::hw {
 
@@ -30,6 +33,18 @@ struct AirframeLimits {
   double max_vertical_speed = 0.7;  // m/s
   double max_yaw_rate = 1.75;       // rad/s
 };
+
+// Copies `l` into any airframe's parameters with max_tilt, max_vertical_speed and
+// max_yaw_rate fields; throws std::invalid_argument naming `who` unless each is positive.
+template <class Params>
+void apply_limits(const AirframeLimits& l, Params& p, const char* who) {
+  for (double v : {l.max_tilt, l.max_vertical_speed, l.max_yaw_rate})
+    if (!std::isfinite(v) || v <= 0)
+      throw std::invalid_argument(std::string(who) + ": every limit must be positive, got " + std::to_string(v));
+  p.max_tilt = l.max_tilt;
+  p.max_vertical_speed = l.max_vertical_speed;
+  p.max_yaw_rate = l.max_yaw_rate;
+}
 
 class Airframe {
  public:
