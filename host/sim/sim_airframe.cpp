@@ -29,6 +29,12 @@ void SimAirframe::reset(const Eigen::Vector3d& position, double yaw) {
   pending_ = 0;
 }
 
+void SimAirframe::set_limits(const hw::AirframeLimits& l) {
+  hw::apply_limits(l, p_, "SimAirframe::set_limits");
+  // The quadrotor keeps its state; only what a command of 1 means changes.
+  quad_ = Quadrotor(p_, quad_.state());
+}
+
 bool SimAirframe::on_ground() const {
   const auto& s = quad_.state();
   return s.position.z() <= p_.floor_z + kGroundTolerance && s.velocity.z() <= 0;
