@@ -57,7 +57,8 @@ extern "C" {
 /* The rule: DC_ABI_VERSION changes whenever a struct layout, an enum value or a function
  * signature or name changes, so a wrapper built for one version never calls into another.
  * Wrappers compare it with dc_abi_version() at load and refuse a mismatch. 2: the header
- * reordering and renames of issue 15. 3: dc_trajectory_settings.solver (issue 18). */
+ * reordering and renames of issue 15. 3: this release's additions (dc_obstacle_set_pose, the
+ * safety settings and dc_drone_output's safety fields, dc_trajectory_settings.solver). */
 #define DC_ABI_VERSION 3
 
 /* ------------------------------------------------------------------------------------ */
