@@ -1,6 +1,8 @@
 // Version, context lifetime and error reporting.
 #include "api/firewall.hpp"
 
+#include <cstring>
+
 static_assert(static_cast<int>(dronecine::Status::Internal) == DC_ERROR_INTERNAL, "Status mirrors dc_status");
 static_assert(static_cast<int>(dronecine::Status::Capacity) == DC_ERROR_CAPACITY, "Status mirrors dc_status");
 static_assert(static_cast<int>(dronecine::Status::BadFormat) == DC_ERROR_BAD_FORMAT, "Status mirrors dc_status");
