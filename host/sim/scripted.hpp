@@ -7,7 +7,7 @@
 //   target:   a waypoint track, or {"bvh": "file.bvh", "joint": "Head", "offset": [x, y, z],
 //             "scale": 1, "loop": true} (a relative path is taken from `base_dir`)
 //   obstacle: {"shape": "sphere" | "box" | "capsule", "radius": r, "half_extents": [x, y, z],
-//              "half_height": h, "yaw": rad} plus a waypoint track
+//              "half_height": h, "yaw_deg": degrees} plus a waypoint track
 #include <Eigen/Core>
 #include <memory>
 #include <nlohmann/json.hpp>

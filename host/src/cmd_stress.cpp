@@ -65,7 +65,7 @@ nlohmann::json crossing(Rng& r, const dc_vec3& through, double speed, double t_c
   const int kind = r.pick(0, 2);
   if (kind == 0) o = {{"shape", "sphere"}, {"radius", r.uni(0.2, 0.5)}};
   if (kind == 1) o = {{"shape", "capsule"}, {"radius", r.uni(0.2, 0.4)}, {"half_height", r.uni(0.3, 0.7)}};
-  if (kind == 2) o = {{"shape", "box"}, {"half_extents", {r.uni(0.2, 0.5), r.uni(0.2, 0.5), r.uni(0.2, 0.6)}}, {"yaw", heading}};
+  if (kind == 2) o = {{"shape", "box"}, {"half_extents", {r.uni(0.2, 0.5), r.uni(0.2, 0.5), r.uni(0.2, 0.6)}}, {"yaw_deg", heading * 180 / 3.14159265358979323846}};
   o["waypoints"] = {{{"p", {a.x, a.y, a.z}}, {"t", 0.0}}, {{"p", {a.x, a.y, a.z}}, {"t", t0 + 1e-3}},
                     {{"p", {b.x, b.y, b.z}}, {"speed", speed}}};
   o["speed"] = speed;  // for the episode's record; the scenario loader ignores it
