@@ -10,7 +10,8 @@ PKGS=(build-essential cmake ninja-build ccache pkg-config git
       # run --video encodes with ffmpeg; the report.html test opens the page in chromium.
       # Both are optional at run time (clear message / skipped test without them) but CI
       # installs them so those paths are tested: about 45 s and 25 s of apt-get here.
-      ffmpeg chromium)
+      ffmpeg chromium
+      nodejs)  # the AR.Drone interop suite runs node-ar-drone (tests/interop)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -20,4 +21,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# npm for the interop suite's `npm install ar-drone`. Debian's nodejs lacks it; NodeSource's
+# nodejs bundles it (and conflicts with Debian's npm), so install it only when missing.
+if ! command -v npm > /dev/null; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends npm
 fi

@@ -136,13 +136,18 @@ ScriptedObstacle ScriptedObstacle::from_json(const nlohmann::json& j) {
     const Vec3 h = vec3_of(j.at("half_extents"), "\"half_extents\"");
     o.shape.half_extents = {h.x(), h.y(), h.z()};
   }
-  o.shape.yaw = j.value("yaw", 0.0);
+  o.shape.yaw = j.value("yaw_deg", 0.0) * 3.14159265358979323846 / 180;  // user files use degrees
   return o;
 }
 
 dc_vec3 ScriptedObstacle::centre(double t) const {
   const Vec3 p = path.position(t);
   return {p.x(), p.y(), p.z()};
+}
+
+dc_vec3 ScriptedObstacle::velocity(double t) const {
+  const Vec3 v = path.velocity(t);
+  return {v.x(), v.y(), v.z()};
 }
 
 }  // namespace dronecine::sim

@@ -7,7 +7,7 @@
 //   target:   a waypoint track, or {"bvh": "file.bvh", "joint": "Head", "offset": [x, y, z],
 //             "scale": 1, "loop": true} (a relative path is taken from `base_dir`)
 //   obstacle: {"shape": "sphere" | "box" | "capsule", "radius": r, "half_extents": [x, y, z],
-//              "half_height": h, "yaw": rad} plus a waypoint track
+//              "half_height": h, "yaw_deg": degrees} plus a waypoint track
 #include <Eigen/Core>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -66,6 +66,7 @@ struct ScriptedObstacle {
   WaypointTrack path;
   static ScriptedObstacle from_json(const nlohmann::json& j);
   dc_vec3 centre(double t) const;
+  dc_vec3 velocity(double t) const;  // m/s of the waypoint segment t is on
 };
 
 }  // namespace dronecine::sim

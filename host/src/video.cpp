@@ -212,7 +212,7 @@ std::vector<std::vector<Image>> FrameRenderer::render(const std::vector<double>&
       for (size_t k; (k = next++) < times.size();) {
         const auto obstacles = run_.obstacles_at(times[k]);
         for (size_t i = 0; i < obstacles.size() && i < w.obstacles.size(); ++i)
-          w.ctx.check(dc_obstacle_move(w.ctx.get(), w.obstacles[i], obstacles[i].centre, obstacles[i].yaw), "moving an obstacle");
+          w.ctx.check(dc_obstacle_set_pose(w.ctx.get(), w.obstacles[i], obstacles[i].centre, obstacles[i].yaw, dc_vec3{0, 0, 0}), "moving an obstacle");
         for (size_t d = 0; d < run_.drones().size(); ++d) out[k].push_back(frame(w, times[k], static_cast<int>(d)));
       }
     } catch (const std::exception& e) {

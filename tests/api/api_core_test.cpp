@@ -34,7 +34,7 @@ TEST(ApiCore, VersionAndStatusNames) {
   EXPECT_STREQ(dc_status_name(INT32_MIN), "DC_STATUS_UNKNOWN");
   EXPECT_STREQ(dc_plan_status_name(-1), "unknown");
   EXPECT_STREQ(dc_manipulation_kind_name(INT32_MAX), "unknown");
-  EXPECT_EQ(DC_ABI_VERSION, 2);
+  EXPECT_EQ(DC_ABI_VERSION, 3);
   EXPECT_EQ(dc_context_create(nullptr), DC_ERROR_NULL_ARGUMENT);
   dc_context_destroy(nullptr);  // accepted and ignored
 }
@@ -139,13 +139,15 @@ TEST(ApiObstacles, GenerationsCatchStaleIds) {
   EXPECT_GT(a.generation, 0u);
   ASSERT_EQ(dc_obstacle_remove(x.c, a), DC_OK);
   ASSERT_EQ(dc_obstacle_add(x.c, &d, &b), DC_OK);
-  EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_ERROR_UNKNOWN_ID);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, a, {3, 3, 2}, 0, {0, 0, 0}), DC_ERROR_UNKNOWN_ID);
   EXPECT_NE(x.error().find("stale"), std::string::npos);
-  EXPECT_EQ(dc_obstacle_move(x.c, dc_obstacle_id{}, {3, 3, 2}, 0), DC_ERROR_UNKNOWN_ID) << "all-zero id is none";
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, dc_obstacle_id{}, {3, 3, 2}, 0, {0, 0, 0}), DC_ERROR_UNKNOWN_ID) << "all-zero id is none";
   x.error();
-  EXPECT_EQ(dc_obstacle_move(x.c, b, {3, 3, NAN}, 0), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, b, {3, 3, NAN}, 0, {0, 0, 0}), DC_ERROR_INVALID_ARGUMENT);
   x.error();
-  EXPECT_EQ(dc_obstacle_move(x.c, b, {3, 3, 2}, 0), DC_OK);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, b, {3, 3, 2}, 0, {0, NAN, 0}), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("velocity"), std::string::npos);
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, b, {3, 3, 2}, 0, {1.1, 0, 0}), DC_OK);
   int32_t n = 0;
   EXPECT_EQ(dc_obstacle_count(x.c, &n), DC_OK);
   EXPECT_EQ(n, 1);
@@ -161,7 +163,7 @@ TEST(ApiObstacles, SurviveASceneReload) {
   dc_obstacle_id a;
   ASSERT_EQ(dc_obstacle_add(x.c, &d, &a), DC_OK);
   x.load_cube();
-  EXPECT_EQ(dc_obstacle_move(x.c, a, {3, 3, 2}, 0), DC_OK) << x.error();
+  EXPECT_EQ(dc_obstacle_set_pose(x.c, a, {3, 3, 2}, 0, {0, 0, 0}), DC_OK) << x.error();
 }
 
 // A ball on the floor, in front of the cube, in the rays' way along +Y from x = 2.
@@ -340,4 +342,31 @@ TEST(ApiTrajectory, StartStateIsKeptAndBadValuesAreNamed) {
   ts.start_acceleration = {0.0, 0.0, 10 * ts.max_acceleration};
   EXPECT_EQ(dc_trajectory_smooth(x.c, keys, nullptr, 3, &ts, &t), DC_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(x.error().find("start_acceleration"), std::string::npos) << x.error();
+}
+
+// The portal optimiser is selectable; both reach the same optimum, and a bad value is named.
+TEST(ApiTrajectory, SolverIsSelectableAndBothAgree) {
+  Ctx x;
+  const dc_vec3 keys[5] = {{0, 0, 1.5}, {2, 1, 1.5}, {4, -1, 2}, {6, 1, 1.5}, {8, 0, 1.5}};
+  dc_portal portals[5] = {};
+  for (int i = 0; i < 5; ++i) portals[i] = {keys[i], {1, 0, 0}, 0.6, -1, -1};
+  dc_trajectory_settings ts = dc_default_trajectory_settings();
+  EXPECT_EQ(ts.solver, DC_SMOOTH_SOLVER_INTERIOR_POINT);
+  dc_trajectory_info info[2];
+  for (int k = 0; k < 2; ++k) {
+    ts.solver = k == 0 ? DC_SMOOTH_SOLVER_INTERIOR_POINT : DC_SMOOTH_SOLVER_IPOPT;
+    dc_trajectory_id t{};
+    ASSERT_EQ(dc_trajectory_smooth(x.c, keys, portals, 5, &ts, &t), DC_OK) << x.error();
+    info[k].size = sizeof(dc_trajectory_info);
+    ASSERT_EQ(dc_trajectory_get_info(x.c, t, &info[k]), DC_OK) << x.error();
+    EXPECT_EQ(info[k].status, DC_SMOOTH_OPTIMAL);
+  }
+  EXPECT_LT(info[0].jerk_optimised, info[0].jerk_interpolating);
+  // Ipopt at its default tolerance stops within 1e-4 (relative) above the optimum.
+  EXPECT_NEAR(info[0].jerk_optimised, info[1].jerk_optimised, 1e-4 * info[1].jerk_optimised);
+  EXPECT_LE(info[0].jerk_optimised, info[1].jerk_optimised * (1 + 1e-9));
+  ts.solver = 7;
+  dc_trajectory_id t{};
+  EXPECT_EQ(dc_trajectory_smooth(x.c, keys, portals, 5, &ts, &t), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(x.error().find("solver"), std::string::npos) << x.error();
 }

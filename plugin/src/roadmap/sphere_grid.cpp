@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dronecine::roadmap {
 
@@ -13,9 +14,22 @@ SphereGrid::SphereGrid(const geometry::Aabb& bounds, double cell) : origin_(boun
 
 void SphereGrid::cell_range(const Vec3& lo, const Vec3& hi, int* a, int* b) const {
   // Clamping keeps points outside the bounds mapped to border cells instead of failing.
+  // The clamp happens in double: a huge or NaN coordinate must not reach the int conversion.
+  const auto cell_of = [&](double v, int i) {
+    const double c = std::floor((v - origin_[i]) / cell_);
+    return c >= 0 ? (c < dims_[i] - 1 ? static_cast<int>(c) : dims_[i] - 1) : 0;
+  };
   for (int i = 0; i < 3; ++i) {
-    a[i] = std::clamp(static_cast<int>(std::floor((lo[i] - origin_[i]) / cell_)), 0, dims_[i] - 1);
-    b[i] = std::clamp(static_cast<int>(std::floor((hi[i] - origin_[i]) / cell_)), 0, dims_[i] - 1);
+    a[i] = cell_of(lo[i], i);
+    b[i] = cell_of(hi[i], i);
+  }
+}
+
+void SphereGrid::block_box(const int* a, const int* b, Vec3& lo, Vec3& hi) const {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = a[i] == 0 ? -inf : origin_[i] + a[i] * cell_;
+    hi[i] = b[i] == dims_[i] - 1 ? inf : origin_[i] + (b[i] + 1) * cell_;
   }
 }
 
