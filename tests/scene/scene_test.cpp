@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <vector>
 
 #include "box_mesh.hpp"
 #include "common/error.hpp"
@@ -137,6 +138,48 @@ TEST(SceneImport, YUpConversionMatchesZUpFile) {
   // Read without conversion the glTF stands on its side: its "height" is the scene's depth.
   const auto raw = load_mesh_file(std::string(DC_SAMPLES_DIR) + "/scenes/studio.gltf", {UpAxis::Z, 1.0});
   EXPECT_NEAR(raw.bounds().max.y(), 4.0, 1e-4);
+}
+
+// Right-hand-rule normal of triangle t.
+Vec3 normal_of(const TriangleMesh& m, size_t t) {
+  const auto& tri = m.triangles[t];
+  return (m.vertices[tri[1]] - m.vertices[tri[0]]).cross(m.vertices[tri[2]] - m.vertices[tri[0]]);
+}
+
+TEST(SceneImport, UnityLeftHandedYUpIsTheMirrorNotGltf) {
+  // One floor triangle written as Unity stores it (x right, y up, z forward): its numeric
+  // right-hand normal points up (+y). Unity (1, 0, 2) is 1 m right and 2 m ahead: dronecine
+  // (1, 2, 0). glTF's conversion would put it 2 m behind.
+  const double xyz[] = {0, 0, 0, 0, 0, 1, 1, 0, 2};
+  const int32_t idx[] = {0, 1, 2};
+  const auto unity = mesh_from_arrays(xyz, 3, idx, 1, {UpAxis::YLeft, 1.0});
+  EXPECT_LT((unity.vertices[2] - Vec3(1, 2, 0)).norm(), 1e-12);
+  EXPECT_GT(normal_of(unity, 0).z(), 0.0) << "the mirror must not turn the floor's normal down";
+  const auto gltf = mesh_from_arrays(xyz, 3, idx, 1, {UpAxis::Y, 1.0});
+  EXPECT_LT((gltf.vertices[2] - Vec3(1, -2, 0)).norm(), 1e-12);
+}
+
+TEST(SceneImport, UnityCopyOfTheStudioLoadsAsTheStudio) {
+  // The studio rewritten in Unity's frame ((x, y, z) -> (x, z, y), winding reversed, as a
+  // Unity exporter would) loads back to the same vertices and the same outward normals.
+  const auto zup = load_mesh_file(studio(), {UpAxis::Z, 1.0});
+  std::vector<double> xyz;
+  for (const auto& v : zup.vertices) xyz.insert(xyz.end(), {v.x(), v.z(), v.y()});
+  std::vector<int32_t> idx;
+  for (const auto& t : zup.triangles) idx.insert(idx.end(), {t[0], t[2], t[1]});
+  const auto back = mesh_from_arrays(xyz.data(), static_cast<int32_t>(zup.vertices.size()), idx.data(),
+                                     static_cast<int32_t>(zup.triangles.size()), {UpAxis::YLeft, 1.0});
+  ASSERT_EQ(back.triangles.size(), zup.triangles.size());
+  for (size_t t = 0; t < zup.triangles.size(); ++t)
+    ASSERT_LT((normal_of(back, t) - normal_of(zup, t)).norm(), 1e-9) << "triangle " << t;
+  EXPECT_LT((back.bounds().max - zup.bounds().max).norm(), 1e-12);
+}
+
+TEST(SceneImport, UnknownUpAxisIsRefused) {
+  const double xyz[] = {0, 0, 0, 0, 0, 1, 1, 0, 2};
+  const int32_t idx[] = {0, 1, 2};
+  EXPECT_EQ(status_of([&] { mesh_from_arrays(xyz, 3, idx, 1, {static_cast<UpAxis>(3), 1.0}); }),
+            Status::InvalidArgument);
 }
 
 TEST(SceneImport, ScaleAppliesToEveryVertex) {

@@ -12,7 +12,8 @@ namespace DroneCine
         Capacity = 12, Internal = 13
     }
 
-    public enum UpAxis : int { Z = 0, Y = 1 }
+    /// <summary>A mesh's frame: Z (dronecine's), Y (right-handed Y up: glTF, Godot), YLeft (left-handed Y up: Unity).</summary>
+    public enum UpAxis : int { Z = 0, Y = 1, YLeft = 2 }
     public enum ShapeKind : int { Sphere = 0, Box = 1, Capsule = 2 }
     public enum HitKind : int { None = 0, Mesh = 1, Obstacle = 2 }
 

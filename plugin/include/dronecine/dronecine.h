@@ -14,7 +14,13 @@
  *
  * Conventions (docs/conventions.md):
  * - Units: metres, seconds, radians unless a name ends in _deg. World frame: right-handed,
- *   Z up. A camera with yaw 0 and tilt 0 looks along +Y, +X is screen right.
+ *   Z up. A camera with yaw 0 and tilt 0 looks along +Y, +X is screen right; yaw is about
+ *   +Z, positive turns left (counter-clockwise seen from above).
+ * - Engine frames (dc_up_axis converts meshes; the C# wrapper's UnityFrame converts poses):
+ *   glTF/Godot (right-handed, Y up, -Z forward): p = (x, -z, y). Unity (left-handed, Y up,
+ *   +Z forward): p = (x, z, y), and dronecine yaw = -(Unity yaw about +Y), so a Unity yaw of
+ *   +90 degrees (facing Unity +x) is dronecine yaw -pi/2 (facing +X); Unity pitch > 0 looks
+ *   down, dronecine tilt > 0 looks up.
  * - Every call returns dc_status (DC_OK = 0). On failure dc_last_error(ctx) holds a sentence
  *   naming the bad argument and its value. No exception ever crosses this boundary, and the
  *   context stays usable after any error.
@@ -57,8 +63,8 @@ extern "C" {
 /* The rule: DC_ABI_VERSION changes whenever a struct layout, an enum value or a function
  * signature or name changes, so a wrapper built for one version never calls into another.
  * Wrappers compare it with dc_abi_version() at load and refuse a mismatch. 2: the header
- * reordering and renames of issue 15. */
-#define DC_ABI_VERSION 2
+ * reordering and renames of issue 15; 3: DC_UP_Y_LEFT (Unity's frame). */
+#define DC_ABI_VERSION 3
 
 /* ------------------------------------------------------------------------------------ */
 /* Basic types and ids                                                                  */
@@ -124,8 +130,10 @@ DC_API const char* dc_status_name(int32_t status);
 /* ------------------------------------------------------------------------------------ */
 
 typedef enum dc_up_axis {
-  DC_UP_Z = 0, /* the plugin's frame: nothing converted */
-  DC_UP_Y = 1, /* Unity / glTF / BVH: (x, y, z) -> (x, -z, y) */
+  DC_UP_Z = 0,      /* the plugin's frame: nothing converted */
+  DC_UP_Y = 1,      /* right-handed Y up (glTF 2.0, Godot, BVH): (x, y, z) -> (x, -z, y) */
+  DC_UP_Y_LEFT = 2, /* left-handed Y up (Unity: x right, y up, z forward): (x, y, z) -> (x, z, y),
+                     * a mirror, so triangle winding is reversed to keep normals outward */
   DC_UP_AXIS_FORCE32 = 0x7fffffff
 } dc_up_axis;
 

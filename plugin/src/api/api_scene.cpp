@@ -8,8 +8,9 @@ namespace {
 
 scene::SceneSettings convert(const dc_scene_settings& s) {
   scene::SceneSettings out;
-  if (s.up_axis != DC_UP_Z && s.up_axis != DC_UP_Y)
-    fail(Status::InvalidArgument, "settings->up_axis must be DC_UP_Z (0) or DC_UP_Y (1), got ", s.up_axis);
+  if (s.up_axis != DC_UP_Z && s.up_axis != DC_UP_Y && s.up_axis != DC_UP_Y_LEFT)
+    fail(Status::InvalidArgument, "settings->up_axis must be DC_UP_Z (0), DC_UP_Y (1) or DC_UP_Y_LEFT (2), got ",
+         s.up_axis);
   out.import.up = static_cast<scene::UpAxis>(s.up_axis);
   out.import.scale = s.scale;
   if (s.has_floor) out.floor_z = s.floor_z;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "common/error.hpp"
 #include "common/hash.hpp"
@@ -15,9 +16,13 @@
 namespace dronecine::scene {
 
 Vec3 import_point(const Vec3& p, const MeshImport& import) {
-  Vec3 q = import.up == UpAxis::Y ? Vec3(p.x(), -p.z(), p.y()) : p;
+  Vec3 q = p;
+  if (import.up == UpAxis::Y) q = Vec3(p.x(), -p.z(), p.y());
+  if (import.up == UpAxis::YLeft) q = Vec3(p.x(), p.z(), p.y());
   return q * import.scale;
 }
+
+bool import_mirrors(const MeshImport& import) { return import.up == UpAxis::YLeft; }
 
 geometry::Aabb TriangleMesh::bounds() const {
   geometry::Aabb b;
@@ -37,8 +42,9 @@ namespace {
 void check_import(const MeshImport& import) {
   if (!(std::isfinite(import.scale) && import.scale > 0))
     fail(Status::InvalidArgument, "scene scale must be a finite number > 0, got ", import.scale);
-  if (import.up != UpAxis::Z && import.up != UpAxis::Y)
-    fail(Status::InvalidArgument, "up_axis must be DC_UP_Z (0) or DC_UP_Y (1), got ", static_cast<int>(import.up));
+  if (import.up != UpAxis::Z && import.up != UpAxis::Y && import.up != UpAxis::YLeft)
+    fail(Status::InvalidArgument, "up_axis must be DC_UP_Z (0), DC_UP_Y (1) or DC_UP_Y_LEFT (2), got ",
+         static_cast<int>(import.up));
 }
 
 // Drops zero-area triangles; rejects a mesh left with none.
@@ -84,6 +90,7 @@ TriangleMesh mesh_from_arrays(const double* xyz, int32_t vertex_count, const int
     for (int32_t k : tri)
       if (k < 0 || k >= vertex_count)
         fail(Status::BadScene, "triangle ", t, " uses vertex index ", k, ", outside [0, ", vertex_count, ")");
+    if (import_mirrors(import)) std::swap(tri[1], tri[2]);
     mesh.triangles.push_back(tri);
   }
   finish(mesh, "the mesh given as arrays");
@@ -118,9 +125,11 @@ TriangleMesh load_mesh_file(const std::string& path, const MeshImport& import) {
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       if (face.mNumIndices != 3) continue;
-      mesh.triangles.push_back({base + static_cast<int32_t>(face.mIndices[0]),
-                                base + static_cast<int32_t>(face.mIndices[1]),
-                                base + static_cast<int32_t>(face.mIndices[2])});
+      std::array<int32_t, 3> tri{base + static_cast<int32_t>(face.mIndices[0]),
+                                 base + static_cast<int32_t>(face.mIndices[1]),
+                                 base + static_cast<int32_t>(face.mIndices[2])};
+      if (import_mirrors(import)) std::swap(tri[1], tri[2]);
+      mesh.triangles.push_back(tri);
     }
   }
   finish(mesh, "scene file '" + path + "'");

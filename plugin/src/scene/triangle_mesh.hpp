@@ -10,7 +10,8 @@ namespace dronecine::scene {
 
 using geometry::Vec3;
 
-enum class UpAxis : int { Z = 0, Y = 1 };
+// Y: right-handed Y up (glTF, Godot); YLeft: left-handed Y up (Unity), a mirror.
+enum class UpAxis : int { Z = 0, Y = 1, YLeft = 2 };
 
 struct MeshImport {
   UpAxis up = UpAxis::Z;
@@ -36,6 +37,8 @@ TriangleMesh mesh_from_arrays(const double* xyz, int32_t vertex_count, const int
                               int32_t triangle_count, const MeshImport& import);
 
 // Applies the up-axis and scale conversion to one asset-space point.
+// True if the conversion mirrors (det -1): triangles must then be wound the other way.
+bool import_mirrors(const MeshImport& import);
 Vec3 import_point(const Vec3& p, const MeshImport& import);
 
 }  // namespace dronecine::scene
