@@ -106,29 +106,97 @@ namespace DroneCine
         }
 
         /// <summary>Advances the director by dt seconds (0 &lt; dt &lt;= 1, checked by the library)
-        /// with the tracked drones (null or empty: all keep their last state).</summary>
+        /// with the tracked drones (null or empty: all keep their last state). Allocates nothing.</summary>
         public void Step(double dt, TrackedDrone[] tracked)
         {
-            int n = tracked == null ? 0 : tracked.Length;
-            for (int i = 0; i < n; ++i) RequireDrone(tracked[i].Id, "tracked[" + i + "].Id");
-            Check(Native.dc_step(Handle, dt, tracked, n));
+            Step(dt, tracked, tracked == null ? 0 : tracked.Length);
         }
 
-        /// <summary>The outputs of the last Step, one per drone, copied (they survive the next Step).</summary>
+        /// <summary>Step with the first count entries of tracked, so a caller can keep one
+        /// preallocated array for a changing number of drones. Allocates nothing unless it throws.</summary>
+        public void Step(double dt, TrackedDrone[] tracked, int count)
+        {
+            int capacity = tracked == null ? 0 : tracked.Length;
+            if (count < 0 || count > capacity) ThrowCount(count, capacity);
+            for (int i = 0; i < count; ++i)
+                if (tracked[i].Id.IsNone) ThrowNoneTracked(i);
+            Check(Native.dc_step(Handle, dt, tracked, count));
+        }
+
+        // The error paths build their sentences here, so the success path never touches a string.
+        static void ThrowCount(int count, int capacity)
+        {
+            throw new ArgumentOutOfRangeException("count", "count must be in [0, " + capacity + "] (tracked.Length), got " + count);
+        }
+
+        static void ThrowNoneTracked(int i)
+        {
+            throw new ArgumentException("tracked[" + i + "].Id is the none drone id", "tracked");
+        }
+
+        /// <summary>The outputs of the last Step, one per drone, in a new array (it survives the
+        /// next Step). Allocates; a per-frame caller uses StepResults(DroneOutput[]).</summary>
         public DroneOutput[] StepResults()
         {
+            var all = new DroneOutput[StepResultCount];
+            StepResults(all);
+            return all;
+        }
+
+        /// <summary>Number of outputs the last Step produced (one per drone).</summary>
+        public int StepResultCount
+        {
+            get { IntPtr p; int n; Check(Native.dc_step_results(Handle, out p, out n)); return n; }
+        }
+
+        /// <summary>Copies the last Step's outputs into buffer and returns how many there are.
+        /// Allocates nothing in steady state; ArgumentException if buffer is null or shorter than
+        /// StepResultCount (nothing is copied then).</summary>
+        public int StepResults(DroneOutput[] buffer)
+        {
+            if (buffer == null) throw new ArgumentNullException("buffer");
             IntPtr p;
             int n;
             Check(Native.dc_step_results(Handle, out p, out n));
-            return Native.CopyOut<DroneOutput>(p, n);
+            if (n > buffer.Length) ThrowShort(buffer.Length, n);
+            outputCopy.CopyOut(p, buffer, n);
+            return n;
+        }
+
+        static void ThrowShort(int length, int count)
+        {
+            throw new ArgumentException("buffer holds " + length + " outputs but the last step has " + count +
+                                        " (size it from StepResultCount)", "buffer");
+        }
+
+        // Reused by StepResults(buffer): a native-to-managed copy that allocates only when it grows.
+        readonly BlittableCopy<DroneOutput> outputCopy = new BlittableCopy<DroneOutput>();
+        readonly DroneOutput[] oneOutput = new DroneOutput[1];
+
+        /// <summary>The last Step's output of one drone into output; false if the drone has
+        /// none (added after the step, or removed). Allocates nothing.</summary>
+        public bool TryGetStepResult(DroneId drone, out DroneOutput output)
+        {
+            RequireDrone(drone, "drone");
+            IntPtr p;
+            int n;
+            Check(Native.dc_step_results(Handle, out p, out n));
+            int at = outputCopy.Find(p, n, drone.Index, drone.Generation);
+            if (at < 0)
+            {
+                output = default(DroneOutput);
+                return false;
+            }
+            outputCopy.CopyOut(outputCopy.Element(p, at), oneOutput, 1);
+            output = oneOutput[0];
+            return true;
         }
 
         /// <summary>The last Step's output of one drone; UnknownId if the drone has none.</summary>
         public DroneOutput StepResult(DroneId drone)
         {
-            RequireDrone(drone, "drone");
-            foreach (var o in StepResults())
-                if (o.Id.Equals(drone)) return o;
+            DroneOutput o;
+            if (TryGetStepResult(drone, out o)) return o;
             throw new DroneCineException(Status.UnknownId,
                 "the last step has no output for " + drone + " (added after the step, or removed)");
         }
