@@ -42,6 +42,40 @@ namespace DroneCine.Smoke
             }
         }
 
+        sealed class CallbackFailed : Exception { public CallbackFailed() : base("the user's progress callback failed") { } }
+
+        [Smoke] public static void ProgressExceptionReachesTheCaller()
+        {
+            using (var ctx = Studio())
+            {
+                ctx.BuildRoadmap(Quick());
+                var before = ctx.RoadmapStats;
+                var settings = Quick();
+                settings.Seed = 5;
+                int callsAfterThrow = 0;
+                bool thrown = false;
+                try
+                {
+                    ctx.BuildRoadmap(settings, null, (f, phase) =>
+                    {
+                        if (thrown) ++callsAfterThrow;
+                        if (f > 0.2) { thrown = true; throw new CallbackFailed(); }
+                        return false;
+                    });
+                    throw new Exception("BuildRoadmap returned although its progress callback threw");
+                }
+                catch (CallbackFailed e)
+                {
+                    Assert.True(e.StackTrace != null && e.StackTrace.Contains("ProgressExceptionReachesTheCaller"), "the callback's own stack trace");
+                }
+                Assert.True(callsAfterThrow == 0, "no progress calls after the throw, got " + callsAfterThrow);
+                Assert.True(ctx.RoadmapStats.NodeCount == before.NodeCount, "previous roadmap kept");
+                // The cancel the wrapper used to stop the build is not left behind as a stale error.
+                var next = Assert.Throws(Status.InvalidArgument, () => ctx.SphereVisibility(-1, 0), "next error is its own");
+                Assert.True(!next.Message.ToLowerInvariant().Contains("cancel"), "stale sentence: " + next.Message);
+            }
+        }
+
         [Smoke] public static void CacheRoundTrip()
         {
             using (var ctx = Studio())

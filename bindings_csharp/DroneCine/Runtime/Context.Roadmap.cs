@@ -25,16 +25,32 @@ namespace DroneCine
 
         static readonly ProgressCallback progressThunk = OnProgress;
 
+        // What the GCHandle carries through native code: the user's callback and the exception
+        // it threw, kept to be re-thrown once the native call has returned.
+        sealed class ProgressState
+        {
+            internal RoadmapProgress Callback;
+            internal Exception Thrown;
+        }
+
         [MonoPInvokeCallback(typeof(ProgressCallback))]
         static int OnProgress(double fraction, IntPtr phase, IntPtr user)
         {
-            var cb = (RoadmapProgress)GCHandle.FromIntPtr(user).Target;
-            try { return cb(fraction, Native.FromUtf8(phase)) ? 1 : 0; }
-            catch (Exception) { return 1; }  // an exception must not unwind through native code: cancel instead
+            var state = (ProgressState)GCHandle.FromIntPtr(user).Target;
+            if (state.Thrown != null) return 1;
+            try { return state.Callback(fraction, Native.FromUtf8(phase)) ? 1 : 0; }
+            catch (Exception e)
+            {
+                // An exception must not unwind through native code: stop the build now and
+                // re-throw it to BuildRoadmap's caller when the native call has returned.
+                state.Thrown = e;
+                return 1;
+            }
         }
 
         /// <summary>Builds the roadmap or loads it from cachePath (null: no cache). A cancel keeps the previous roadmap
-        /// and throws DroneCineException with Status.Cancelled.</summary>
+        /// and throws DroneCineException with Status.Cancelled. An exception thrown by progress stops the build the
+        /// same way (the previous roadmap stays) and is re-thrown here, with its own type and stack trace.</summary>
         public void BuildRoadmap(RoadmapSettings settings, string cachePath = null, RoadmapProgress progress = null)
         {
             byte[] path = cachePath == null ? null : Native.Utf8(cachePath);
@@ -43,9 +59,17 @@ namespace DroneCine
                 Check(Native.dc_roadmap_build(Handle, ref settings, path, null, IntPtr.Zero));
                 return;
             }
-            var gc = GCHandle.Alloc(progress);
-            try { Check(Native.dc_roadmap_build(Handle, ref settings, path, progressThunk, GCHandle.ToIntPtr(gc))); }
+            var state = new ProgressState { Callback = progress };
+            var gc = GCHandle.Alloc(state);
+            Status s;
+            try { s = Native.dc_roadmap_build(Handle, ref settings, path, progressThunk, GCHandle.ToIntPtr(gc)); }
             finally { gc.Free(); }
+            if (state.Thrown != null)
+            {
+                if (s != Status.Ok) Native.dc_last_error(Handle);  // the cancel sentence is not the caller's error
+                System.Runtime.ExceptionServices.ExceptionDispatchInfo.Capture(state.Thrown).Throw();
+            }
+            Check(s);
         }
 
         public RoadmapStats RoadmapStats
