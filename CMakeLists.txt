@@ -91,6 +91,7 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/dronecineConfigVersion.cmak
 install(FILES ${CMAKE_BINARY_DIR}/dronecineConfig.cmake ${CMAKE_BINARY_DIR}/dronecineConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dronecine)
 install(DIRECTORY samples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dronecine/samples PATTERN gen EXCLUDE)
+include(cmake/unity_package.cmake)
 
 if(DC_BUILD_TESTS)
   enable_testing()

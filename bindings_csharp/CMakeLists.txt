@@ -9,6 +9,9 @@ if(NOT MCS OR NOT MONO)
 endif()
 file(GLOB DC_CS_RUNTIME CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/DroneCine/Runtime/*.cs)
 file(GLOB DC_CS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cs)
+# The sample's logic class runs in the smoke suite; its MonoBehaviour is compile-checked below.
+set(DC_CS_SAMPLE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/package/Samples~/DroneCineDirector")
+list(APPEND DC_CS_TESTS "${DC_CS_SAMPLE_DIR}/DirectorRig.cs")
 set(DC_CS_DLL ${CMAKE_BINARY_DIR}/csharp/DroneCine.dll)
 set(DC_CS_EXE ${CMAKE_BINARY_DIR}/csharp/DroneCineSmoke.exe)
 add_custom_command(OUTPUT ${DC_CS_DLL}
@@ -30,3 +33,22 @@ if(DC_SANITIZE)
   list(APPEND DC_CS_ENV "LD_PRELOAD=${_asan}:${_ubsan}" "ASAN_OPTIONS=detect_leaks=0:handle_segv=0:allow_user_segv_handler=1")
 endif()
 set_tests_properties(csharp_smoke PROPERTIES ENVIRONMENT "${DC_CS_ENV}" WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/csharp)
+
+# Compilation only: DroneCineDirector.cs against a stand-in of the UnityEngine types it uses.
+set(DC_CS_SAMPLE_DLL ${CMAKE_BINARY_DIR}/csharp/DroneCineDirectorSample.dll)
+add_custom_command(OUTPUT ${DC_CS_SAMPLE_DLL}
+  COMMAND ${MCS} -nologo -langversion:7.2 -warnaserror+ -target:library -r:${DC_CS_DLL} -out:${DC_CS_SAMPLE_DLL}
+          ${CMAKE_CURRENT_SOURCE_DIR}/tests/unity_standin/UnityEngine.cs "${DC_CS_SAMPLE_DIR}/DirectorRig.cs"
+          "${DC_CS_SAMPLE_DIR}/DroneCineDirector.cs"
+  DEPENDS ${DC_CS_DLL} ${CMAKE_CURRENT_SOURCE_DIR}/tests/unity_standin/UnityEngine.cs "${DC_CS_SAMPLE_DIR}/DroneCineDirector.cs"
+          "${DC_CS_SAMPLE_DIR}/DirectorRig.cs"
+  COMMENT "mcs DroneCineDirector sample (compile check against a UnityEngine stand-in)")
+add_custom_target(csharp_sample_compiles ALL DEPENDS ${DC_CS_SAMPLE_DLL})
+
+# The assembled Unity package (assembled once per ctest run, tests/CMakeLists.txt), run from its own folder.
+if(TARGET unity_package AND NOT DC_SANITIZE)
+  add_test(NAME csharp_package_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/package_test.sh
+    ${CMAKE_BINARY_DIR}/unity/com.dronecine.dronecine ${CMAKE_SOURCE_DIR}/samples ${MCS} ${MONO}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_BINARY_DIR}/csharp-package)
+  set_tests_properties(csharp_package_smoke PROPERTIES FIXTURES_REQUIRED unity_pkg TIMEOUT 600)
+endif()

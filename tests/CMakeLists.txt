@@ -39,7 +39,13 @@ endif()
 add_test(NAME install_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DSANITIZE=${DC_SANITIZE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-set_tests_properties(install_package PROPERTIES TIMEOUT 300)
+set_tests_properties(install_package PROPERTIES TIMEOUT 600)
+# The Unity package is assembled once (a fixture) for the install test and the C# package test.
+if(TARGET unity_package)
+  add_test(NAME unity_package_assemble COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target unity_package)
+  set_tests_properties(unity_package_assemble PROPERTIES FIXTURES_SETUP unity_pkg TIMEOUT 600)
+  set_tests_properties(install_package PROPERTIES FIXTURES_REQUIRED unity_pkg)
+endif()
 
 # The committed sample scenes are exactly what samples/gen produces.
 add_test(NAME samples_up_to_date
