@@ -284,10 +284,15 @@ TEST_P(Dynamic, ObstacleOnThePathInvalidatesItAndTheReplanAvoidsIt) {
   std::mt19937_64 rng(GetParam());
   Path path;
   FramingRequest r;
-  do {
+  // Random free pairs until one gives a long enough path; capped so a bad seed fails, not hangs.
+  constexpr int kAttempts = 200;
+  int attempt = 0;
+  for (; attempt < kAttempts; ++attempt) {
     r = request(free_point(w, rng), free_point(w, rng), Metric::Euclidean);
     path = w.planner.plan_framing(w.in(), r);
-  } while (!path.found() || path.points.size() < 4 || path.length < 5);
+    if (path.found() && path.points.size() >= 4 && path.length >= 5) break;
+  }
+  ASSERT_LT(attempt, kAttempts) << "no path of >= 4 points and >= 5 m in " << kAttempts << " random pairs";
   ASSERT_TRUE(check_path(w.in(), path).valid);
   const size_t k = path.points.size() / 2;
   scene::Shape s;
@@ -298,11 +303,12 @@ TEST_P(Dynamic, ObstacleOnThePathInvalidatesItAndTheReplanAvoidsIt) {
   EXPECT_FALSE(v.valid);
   EXPECT_GE(v.first_bad_segment, 0);
   EXPECT_LE(v.first_bad_segment, static_cast<int32_t>(k - 1));
+  // The claim: the studio is open enough that a 0.25 m ball never cuts the only way, so the
+  // replan finds a path, and that path keeps clear of the ball.
   const Path again = w.planner.plan_framing(w.in(), r);
-  if (again.found()) {
-    EXPECT_TRUE(check_path(w.in(), again).valid);
-    expect_collision_free(w, again);
-  }
+  ASSERT_TRUE(again.found()) << "the replan around the obstacle found nothing";
+  EXPECT_TRUE(check_path(w.in(), again).valid);
+  expect_collision_free(w, again);
   w.scene->obstacles().remove(id);
   EXPECT_TRUE(check_path(w.in(), path).valid);
 }

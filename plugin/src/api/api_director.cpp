@@ -89,17 +89,18 @@ void fill_outputs(dc_context* ctx) {
 extern "C" {
 
 DC_API dc_drone_settings dc_default_drone_settings(void) {
+  const director::DroneSpec d;
   dc_drone_settings s{};
   s.size = sizeof(dc_drone_settings);
-  s.fov_h = 78.0 * geometry::kPi / 180;
-  s.aspect = 16.0 / 9.0;
-  s.tilt_min = 0;
-  s.tilt_max = 0;
-  s.safety_distance = 1.0;
-  s.radius = 0.35;
-  s.max_speed = 2.0;
-  s.max_acceleration = 1.5;
-  s.role = DC_ROLE_MASTER;
+  s.fov_h = d.model.camera.fov_h;
+  s.aspect = d.model.camera.aspect;
+  s.tilt_min = d.model.tilt.min;
+  s.tilt_max = d.model.tilt.max;
+  s.safety_distance = d.model.safety_distance;
+  s.radius = d.radius;
+  s.max_speed = d.limits.max_speed;
+  s.max_acceleration = d.limits.max_acceleration;
+  s.role = static_cast<int32_t>(d.role);
   s.control = dc_default_controller_settings();
   return s;
 }

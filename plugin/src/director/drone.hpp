@@ -22,10 +22,16 @@ using Id = common::SlotId;
 enum class Role : int { Master = 0, Slave = 1 };
 enum class Mode : int { Idle = 0, Framing = 1, Sketch = 2 };
 
+// The one source of a drone's defaults (dc_default_drone_settings copies them): an AR.Drone 2.0
+// with its fixed 78 deg, 16:9 front camera.
 struct DroneSpec {
-  geometry::DroneModel model;          // camera, gimbal tilt interval, safety distance to targets
+  // camera, gimbal tilt interval ([0, 0]: fixed camera), safety distance to targets (m)
+  geometry::DroneModel model{{78.0 * geometry::kPi / 180, 16.0 / 9.0}, {0.0, 0.0}, 1.0};
   double radius = 0.35;                // metres: hull plus tracking error (paper: < 0.4 m)
-  trajectory::DynamicLimits limits;    // speed / acceleration the planner's curves respect
+  // Speed / acceleration the planner's curves respect. 2 m/s, not DynamicLimits' 3 m/s (the
+  // toolkit smoother's default for curves of no particular drone): a drone flying among
+  // actors indoors.
+  trajectory::DynamicLimits limits{2.0, 1.5};
   // Autopilot response and command scaling (max tilt, vertical speed, yaw rate) and LQR
   // weights; its gimbal interval is taken from model.tilt.
   control::ControllerSettings control;
