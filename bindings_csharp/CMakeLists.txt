@@ -22,9 +22,20 @@ add_custom_command(OUTPUT ${DC_CS_EXE}
   COMMAND ${MCS} -nologo -langversion:7.2 -warnaserror+ -r:${DC_CS_DLL} -out:${DC_CS_EXE} ${DC_CS_TESTS}
   COMMAND ${CMAKE_COMMAND} -E copy ${DC_CS_DLL} ${CMAKE_BINARY_DIR}/csharp/
   DEPENDS ${DC_CS_TESTS} ${DC_CS_DLL} COMMENT "mcs DroneCineSmoke.exe")
-add_custom_target(csharp ALL DEPENDS ${DC_CS_EXE} dronecine)
+# sizeof/offsetof of every struct in dronecine.h, generated from the header, for LayoutSmoke.
+set(DC_LAYOUT_C ${CMAKE_BINARY_DIR}/csharp/layout_table.c)
+set(DC_LAYOUT_TABLE ${CMAKE_BINARY_DIR}/csharp/layout_table.txt)
+add_custom_command(OUTPUT ${DC_LAYOUT_C}
+  COMMAND ${CMAKE_COMMAND} -DHEADER=${CMAKE_SOURCE_DIR}/plugin/include/dronecine/dronecine.h -DOUT=${DC_LAYOUT_C}
+          -P ${CMAKE_SOURCE_DIR}/cmake/generate_layout_table.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/plugin/include/dronecine/dronecine.h ${CMAKE_SOURCE_DIR}/cmake/generate_layout_table.cmake
+  COMMENT "Generating the header's struct layout table")
+add_executable(dc_layout_table ${DC_LAYOUT_C})
+target_include_directories(dc_layout_table PRIVATE ${CMAKE_SOURCE_DIR}/plugin/include)
+add_custom_command(OUTPUT ${DC_LAYOUT_TABLE} COMMAND dc_layout_table > ${DC_LAYOUT_TABLE} DEPENDS dc_layout_table)
+add_custom_target(csharp ALL DEPENDS ${DC_CS_EXE} ${DC_LAYOUT_TABLE} dronecine)
 add_test(NAME csharp_smoke COMMAND ${MONO} --debug ${DC_CS_EXE} ${CMAKE_SOURCE_DIR}/samples)
-set(DC_CS_ENV "LD_LIBRARY_PATH=${CMAKE_BINARY_DIR}/lib;MONO_ENV_OPTIONS=")
+set(DC_CS_ENV "LD_LIBRARY_PATH=${CMAKE_BINARY_DIR}/lib;MONO_ENV_OPTIONS=;DC_LAYOUT_TABLE=${DC_LAYOUT_TABLE}")
 if(DC_SANITIZE)
   # mono is not instrumented: the sanitizer runtimes must come first, and mono's own SIGSEGV
   # handling (null checks) must stay mono's.
@@ -50,5 +61,6 @@ if(TARGET unity_package AND NOT DC_SANITIZE)
   add_test(NAME csharp_package_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/package_test.sh
     ${CMAKE_BINARY_DIR}/unity/com.dronecine.dronecine ${CMAKE_SOURCE_DIR}/samples ${MCS} ${MONO}
     ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_BINARY_DIR}/csharp-package)
-  set_tests_properties(csharp_package_smoke PROPERTIES FIXTURES_REQUIRED unity_pkg TIMEOUT 600)
+  set_tests_properties(csharp_package_smoke PROPERTIES FIXTURES_REQUIRED unity_pkg TIMEOUT 600
+    ENVIRONMENT "DC_LAYOUT_TABLE=${DC_LAYOUT_TABLE}")
 endif()

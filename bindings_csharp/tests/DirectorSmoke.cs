@@ -73,40 +73,6 @@ namespace DroneCine.Smoke
             if (expected != actual) throw new Exception(what + ": expected " + expected + ", got " + actual);
         }
 
-        static void Size<T>(int expected)
-        {
-            Expect(expected, Marshal.SizeOf(typeof(T)), "Marshal.SizeOf(" + typeof(T).Name + ")");
-        }
-
-        static void Offset<T>(string field, int expected)
-        {
-            Expect(expected, Marshal.OffsetOf(typeof(T), field).ToInt32(), "offset of " + typeof(T).Name + "." + field);
-        }
-
-        // Expected numbers: sizeof/offsetof printed by a C program against dronecine.h (x86_64).
-        [Smoke] public static void StructLayoutsMatchTheHeader()
-        {
-            Size<DroneId>(8);
-            Size<TargetId>(8);
-            Size<DroneSettings>(256);
-            Size<ViewRequest>(88);
-            Size<TrackedDrone>(96);
-            Size<DroneOutput>(256);
-            Size<FramingInfo>(128);
-            Size<CoordinationStats>(40);
-            Offset<DroneSettings>("Control", 80);
-            Offset<ViewRequest>("Screen0", 24);
-            Offset<ViewRequest>("Distance", 56);
-            Offset<TrackedDrone>("GimbalTilt", 88);
-            Offset<DroneOutput>("Command", 32);
-            Offset<DroneOutput>("Framing", 192);
-            Offset<DroneOutput>("Framed0", 208);
-            Offset<DroneOutput>("FramedScreen0", 224);
-            Offset<FramingInfo>("TargetCount", 68);
-            Offset<FramingInfo>("AlphaMin", 80);
-            Offset<CoordinationStats>("LastMs", 32);
-        }
-
         [Smoke] public static void DefaultsComeBackByValue()
         {
             var d = DroneSettings.Default();
