@@ -1,40 +1,7 @@
 #pragma once
-// BVH motion capture (HIERARCHY + MOTION) as actor tracks: per frame, the world position of
-// any joint by forward kinematics. BVH is Y up; positions come out in dronecine's Z-up frame
-// as (x, -z, y), times `scale` (the shared CMU files are already in metres).
-#include <Eigen/Core>
-#include <string>
-#include <vector>
+// The host's scripted actors read BVH with the tracker's reader (hardware/), the only one.
+#include "dronecine_hw/bvh.hpp"
 
 namespace dronecine::sim {
-
-class BvhClip {
- public:
-  // Throws std::runtime_error naming the file and line on a malformed file.
-  static BvhClip load(const std::string& path, double scale = 1.0);
-
-  int frame_count() const { return frames_; }
-  double frame_time() const { return frame_time_; }
-  double duration() const { return frames_ > 1 ? (frames_ - 1) * frame_time_ : 0.0; }
-  // Index of a joint by name (e.g. "Hips", "Head"); -1 if absent.
-  int joint(const std::string& name) const;
-  // World position of a joint at a frame (clamped), Z up, metres.
-  Eigen::Vector3d position(int joint, int frame) const;
-  // Linear interpolation between frames; t looped over the clip or clamped to it.
-  Eigen::Vector3d sample(int joint, double t, bool loop) const;
-
- private:
-  struct Joint {
-    std::string name;
-    int parent = -1;
-    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-    std::vector<int> channels;  // 0..2 position x,y,z; 3..5 rotation x,y,z
-    int first_channel = 0;
-  };
-  std::vector<Joint> joints_;
-  std::vector<double> motion_;  // frames_ x channel_count_
-  int frames_ = 0, channel_count_ = 0;
-  double frame_time_ = 0, scale_ = 1;
-};
-
+using hw::BvhClip;
 }  // namespace dronecine::sim

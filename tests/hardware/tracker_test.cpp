@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "dronecine_hw/clock.hpp"
+#include "dronecine_hw/bvh.hpp"
 #include "dronecine_hw/tracker.hpp"
 
 using namespace dronecine::hw;
@@ -213,6 +214,35 @@ TEST(ReplayTracker, BvhHipsAndHeadFromTheCmuWalk) {
   src.poll(2.0);
   ASSERT_TRUE(src.body({BodyKind::Target, 0}, 2.0));
   EXPECT_THROW(load_bvh_track(file, "Tail"), std::runtime_error);
+}
+
+TEST(Bvh, OneReaderForTrackAndClip) {
+  // The tracker's track is the clip's forward kinematics, frame by frame (one reader, shared
+  // with the host's scripted actors), and End Sites are joints named after their parent.
+  const std::string file = std::string(DC_SAMPLES_DIR) + "/mocap/cmu_131_01_walk.bvh";
+  const BvhClip clip = BvhClip::load(file);
+  const Track head = load_bvh_track(file, "Head");
+  ASSERT_EQ(static_cast<int>(head.size()), clip.frame_count());
+  const int j = clip.joint("Head");
+  ASSERT_GE(j, 0);
+  for (int f = 0; f < clip.frame_count(); f += 97) EXPECT_LT((head[f].position - clip.position(j, f)).norm(), 1e-12);
+  EXPECT_GE(clip.joint("Head_End"), 0);
+  EXPECT_GT(clip.position(clip.joint("Head_End"), 0).z(), clip.position(j, 0).z()) << "the head's end site is above it";
+}
+
+TEST(Bvh, HugeCountsAreErrorsNotOverflows) {
+  const std::string head = "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\n";
+  for (const char* frames : {"Frames: 99999999999\nFrame Time: 0.01\n0 0 0\n", "Frames: 2.5\nFrame Time: 0.01\n0 0 0\n",
+                             "Frames: -3\nFrame Time: 0.01\n0 0 0\n"}) {
+    const auto path = temp_file("huge.bvh", head + frames);
+    try {
+      BvhClip::load(path);
+      ADD_FAILURE() << "accepted: " << frames;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("frame count"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(path);
+  }
 }
 
 TEST(ReplayTracker, TruncatedBvhIsAnErrorNotACrash) {
