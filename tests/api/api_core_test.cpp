@@ -4,25 +4,13 @@
 #include <cmath>
 #include <string>
 
+#include "api_context.hpp"
 #include "box_mesh.hpp"
 #include "dronecine/dronecine.h"
 
 namespace {
 
-struct Ctx {
-  dc_context* c = nullptr;
-  Ctx() { EXPECT_EQ(dc_context_create(&c), DC_OK); }
-  ~Ctx() { dc_context_destroy(c); }
-  void load_cube() {
-    auto s = dctest::floor_and_cube();
-    dc_scene_settings st = dc_default_scene_settings();
-    st.has_ceiling = 1;
-    st.ceiling_z = 3;
-    ASSERT_EQ(dc_scene_load_arrays(c, s.xyz.data(), s.vertex_count(), s.indices.data(), s.triangle_count(), &st), DC_OK)
-        << dc_last_error(c);
-  }
-  std::string error() { return dc_last_error(c); }
-};
+using dctest::Ctx;
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "api_context.hpp"
 #include "box_mesh.hpp"
 #include "dronecine/dronecine.h"
 
@@ -12,23 +13,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Ctx {
-  dc_context* c = nullptr;
-  Ctx() { EXPECT_EQ(dc_context_create(&c), DC_OK); }
-  ~Ctx() { dc_context_destroy(c); }
-  std::string error() { return dc_last_error(c); }
-  // A 20 x 20 m room with a 5 m ceiling, plus `extra` geometry.
-  void load_room(dctest::Soup extra = {}) {
-    extra.box(0, 0, -0.1, 20, 20, 0);
-    dc_scene_settings s = dc_default_scene_settings();
-    s.has_ceiling = 1;
-    s.ceiling_z = 5.0;
-    ASSERT_EQ(dc_scene_load_arrays(c, extra.xyz.data(), extra.vertex_count(), extra.indices.data(),
-                                   extra.triangle_count(), &s),
-              DC_OK)
-        << error();
-  }
-};
+using dctest::Ctx;
 
 const dc_vec3 kA{8, 10, 1.7}, kB{12, 10, 1.7};
 

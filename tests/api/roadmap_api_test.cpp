@@ -6,15 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "api_context.hpp"
 #include "dronecine/dronecine.h"
 
 namespace {
 
-struct Ctx {
-  dc_context* c = nullptr;
-  Ctx() { dc_context_create(&c); }
-  ~Ctx() { dc_context_destroy(c); }
-};
+using dctest::Ctx;
 
 void load_studio(dc_context* c) {
   auto s = dc_default_scene_settings();

@@ -6,17 +6,13 @@
 #include <random>
 #include <string>
 
+#include "api_context.hpp"
 #include "box_mesh.hpp"
 #include "dronecine/dronecine.h"
 
 namespace {
 
-struct Ctx {
-  dc_context* c = nullptr;
-  Ctx() { EXPECT_EQ(dc_context_create(&c), DC_OK); }
-  ~Ctx() { dc_context_destroy(c); }
-  std::string error() { return dc_last_error(c); }
-};
+using dctest::Ctx;
 
 double dist(dc_vec3 a, dc_vec3 b) { return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z)); }
 

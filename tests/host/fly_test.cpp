@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sample_scenario.hpp"
 #include "dronecine_hw/ardrone_emulator.hpp"
 #include "dronecine_hw/clock.hpp"
 #include "dronecine_hw/emulator_tracker.hpp"
@@ -27,14 +28,7 @@ namespace fs = std::filesystem;
 
 constexpr double kPeriod = 1.0 / 50;  // `fly`'s default --rate
 
-// A scenario from samples/, with its roadmap cache in a private folder (see scenario_run_test).
-Scenario sample(const std::string& name, const std::string& tag) {
-  Scenario sc = load_scenario(std::string(DC_SAMPLES_DIR) + "/scenarios/" + name);
-  const fs::path dir = fs::temp_directory_path() / ("dronecine_test_" + tag);
-  fs::create_directories(dir);
-  sc.doc["roadmap"]["cache"] = (dir / "roadmap.dcrm").string();
-  return sc;
-}
+using dctest::sample_scenario;
 
 double dist(const Eigen::Vector3d& a, const dc_vec3& b) { return std::hypot(a.x() - b.x, a.y() - b.y, a.z() - b.z); }
 
@@ -62,7 +56,7 @@ struct EmulatedFlight {
 
   // first_order: the emulator's own airframe instead of the simulator's quadrotor.
   EmulatedFlight(const std::string& file, const std::string& tag, double fly_seconds, bool first_order = false)
-      : sc(sample(file, tag)), run(ctx, sc, /*quiet=*/true, /*simulate=*/false), fence(fence_from_scene(ctx)) {
+      : sc(sample_scenario(file, tag)), run(ctx, sc, /*quiet=*/true, /*simulate=*/false), fence(fence_from_scene(ctx)) {
     // As cmd_fly's make_fleet: one emulator per scenario drone, started where `fly --emulate`
     // starts them, each on its own pair of loopback ports.
     std::vector<const hw::ArDroneEmulator*> raw;

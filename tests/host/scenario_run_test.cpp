@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <random>
 
+#include "sample_scenario.hpp"
 #include "run_loop.hpp"
 
 using namespace host;
@@ -16,15 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A scenario from samples/, with its roadmap cache moved to a private folder so parallel
-// tests never share a cache file.
-Scenario sample(const std::string& name, const std::string& tag) {
-  Scenario sc = load_scenario(std::string(DC_SAMPLES_DIR) + "/scenarios/" + name);
-  const fs::path dir = fs::temp_directory_path() / ("dronecine_test_" + tag);
-  fs::create_directories(dir);
-  sc.doc["roadmap"]["cache"] = (dir / "roadmap.dcrm").string();
-  return sc;
-}
+using dctest::sample_scenario;
 
 void run_to_end(ScenarioRun& run) {
   while (!run.finished()) run.tick();
@@ -67,7 +60,7 @@ double dist(const dc_vec3& a, const dc_vec3& b) { return std::hypot(a.x - b.x, a
 }  // namespace
 
 TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterministic) {
-  const Scenario sc = sample("default.json", "default");
+  const Scenario sc = sample_scenario("default.json", "default");
   Context ctx1, ctx2;
   ScenarioRun a(ctx1, sc, true), b(ctx2, sc, true);
   run_to_end(a);
@@ -96,7 +89,7 @@ TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterminist
 // it: the follower takes up the drone's speed along the curve (it used to start at rest,
 // which cost up to 40% of the speed at each replan).
 TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
-  const Scenario sc = sample("default.json", "replan_speed");
+  const Scenario sc = sample_scenario("default.json", "replan_speed");
   Context ctx;
   ScenarioRun run(ctx, sc, true);
   run_to_end(run);
@@ -126,7 +119,7 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
 }
 
 TEST(ScenarioRun, ReplansAroundAnObstacleThatMovesOntoThePath) {
-  Scenario sc = sample("default.json", "obstacle");
+  Scenario sc = sample_scenario("default.json", "obstacle");
   auto& doc = sc.doc;
   doc["duration"] = 16.0;
   doc["targets"] = nlohmann::json::parse(R"([
@@ -165,7 +158,7 @@ class MultiDrone : public ::testing::TestWithParam<const char*> {};
 // kLeaveShot, by the nearest side; outside those windows no slave is ever in the shot.
 TEST_P(MultiDrone, NoHardConflictAtAnyFrame) {
   constexpr double kLeaveShot = 2.5;  // s
-  const Scenario sc = sample(GetParam(), std::string("multi_") + GetParam());
+  const Scenario sc = sample_scenario(GetParam(), std::string("multi_") + GetParam());
   Context ctx;
   ScenarioRun run(ctx, sc, true);
   int checked = 0, in_shot = 0, too_close = 0, switches = 0, leaving = 0;

@@ -5,6 +5,7 @@
 #include <queue>
 #include <random>
 
+#include "sample_scene.hpp"
 #include "common/error.hpp"
 #include "plan/planner.hpp"
 #include "roadmap/roadmap.hpp"
@@ -17,12 +18,7 @@ using geometry::Vec3;
 
 namespace {
 
-std::unique_ptr<scene::Scene> load(const std::string& name) {
-  scene::SceneSettings s;
-  s.floor_z = 0.0;
-  auto mesh = scene::load_mesh_file(std::string(DC_SAMPLES_DIR) + "/scenes/" + name, s.import);
-  return std::make_unique<scene::Scene>(std::move(mesh), s);
-}
+using dctest::load_sample_scene;
 
 struct World {
   std::unique_ptr<scene::Scene> scene;
@@ -35,7 +31,7 @@ struct World {
 World& studio() {
   static World* w = [] {
     auto* x = new World;
-    x->scene = load("studio.obj");
+    x->scene = load_sample_scene("studio.obj");
     roadmap::BuildParams p;
     p.visibility_rays = 4;
     x->map = roadmap::build_roadmap(*x->scene, p);
@@ -374,7 +370,7 @@ TEST(Sketch, ResamplingKeepsEndsAndSpacing) {
 
 TEST(Sketch, LoopIsKeptAndIndicesOnlyGrow) {
   auto w = std::make_unique<World>();
-  w->scene = load("bench_low_18x18x4.obj");
+  w->scene = load_sample_scene("bench_low_18x18x4.obj");
   roadmap::BuildParams p;
   p.visibility_rays = 2;
   w->map = roadmap::build_roadmap(*w->scene, p);

@@ -8,6 +8,7 @@
 #include <random>
 #include <unistd.h>
 
+#include "sample_scene.hpp"
 #include "common/error.hpp"
 #include "roadmap/roadmap.hpp"
 #include "roadmap/roadmap_cache.hpp"
@@ -19,12 +20,7 @@ using geometry::Vec3;
 
 namespace {
 
-std::unique_ptr<scene::Scene> load(const std::string& name) {
-  scene::SceneSettings s;
-  s.floor_z = 0.0;
-  auto mesh = scene::load_mesh_file(std::string(DC_SAMPLES_DIR) + "/scenes/" + name, s.import);
-  return std::make_unique<scene::Scene>(std::move(mesh), s);
-}
+using dctest::load_sample_scene;
 
 BuildParams fast_params(uint64_t seed = 1) {
   BuildParams p;
@@ -36,7 +32,7 @@ BuildParams fast_params(uint64_t seed = 1) {
 
 struct Studio : ::testing::Test {
   static void SetUpTestSuite() {
-    scene_ = load("studio.obj").release();
+    scene_ = load_sample_scene("studio.obj").release();
     map_ = new Roadmap(build_roadmap(*scene_, fast_params()));
   }
   static void TearDownTestSuite() {
@@ -130,7 +126,7 @@ TEST_F(Studio, VisibilityIsSymmetricAndAgreesWithIndependentRays) {
 class Determinism : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
-  auto sc = load("studio.obj");
+  auto sc = load_sample_scene("studio.obj");
   auto p1 = fast_params(GetParam());
   p1.threads = 1;
   auto p2 = p1;
@@ -147,7 +143,7 @@ TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
 INSTANTIATE_TEST_SUITE_P(Seeds, Determinism, ::testing::Values(1u, 2u, 99u));
 
 TEST(RoadmapParams, BadValuesAreRefusedByName) {
-  auto sc = load("studio.obj");
+  auto sc = load_sample_scene("studio.obj");
   BuildParams p;
   p.drone_radius = -1;
   try {
@@ -166,7 +162,7 @@ TEST(RoadmapParams, BadValuesAreRefusedByName) {
 }
 
 TEST(RoadmapBuild, CancellationReturnsPromptlyWithCancelled) {
-  auto sc = load("bench_high_30x30x5.obj");
+  auto sc = load_sample_scene("bench_high_30x30x5.obj");
   for (const char* stop_in : {"spheres", "visibility"}) {
     int calls = 0;
     auto t0 = std::chrono::steady_clock::now();
@@ -192,7 +188,7 @@ TEST(RoadmapBuild, CancellationReturnsPromptlyWithCancelled) {
 }
 
 TEST(RoadmapBuild, ProgressIsMonotoneAndEndsAtOne) {
-  auto sc = load("studio.obj");
+  auto sc = load_sample_scene("studio.obj");
   double last = -1;
   bool mono = true;
   build_roadmap(*sc, fast_params(), [&](double f, const char*) {
@@ -210,7 +206,7 @@ class Cache : public ::testing::Test {
     dir_ = std::filesystem::temp_directory_path() / ("dc_roadmap_cache_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     path_ = (dir_ / "studio.dcrm").string();
-    scene_ = load("studio.obj");
+    scene_ = load_sample_scene("studio.obj");
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::filesystem::path dir_;
@@ -262,7 +258,7 @@ TEST_F(Cache, TruncatedStaleAndOtherParamsAreRejected) {
   } catch (const Error& e) {
     EXPECT_EQ(e.status(), Status::BadFormat);
   }
-  auto other = load("bench_low_18x18x4.obj");
+  auto other = load_sample_scene("bench_low_18x18x4.obj");
   save_roadmap(build_roadmap(*scene_, fast_params()), path_);
   auto r = load_or_build(*other, fast_params(), path_, {});
   EXPECT_EQ(r.outcome, CacheOutcome::RejectedAndRebuilt);
@@ -271,7 +267,7 @@ TEST_F(Cache, TruncatedStaleAndOtherParamsAreRejected) {
 
 TEST(RoadmapScale, SampleScenesBuildWithPaperSizedCounts) {
   for (const char* name : {"bench_medium_12x18x4.obj", "bench_high_30x30x5.obj"}) {
-    auto sc = load(name);
+    auto sc = load_sample_scene(name);
     const auto t0 = std::chrono::steady_clock::now();
     const Roadmap m = build_roadmap(*sc, BuildParams{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

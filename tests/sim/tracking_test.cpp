@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "api_context.hpp"
 #include "common/hash.hpp"
 #include "dronecine/dronecine.h"
 #include "sim/quadrotor.hpp"
@@ -15,11 +16,7 @@ using dronecine::sim::QuadrotorState;
 
 namespace {
 
-struct Ctx {
-  dc_context* ctx = nullptr;
-  Ctx() { EXPECT_EQ(dc_context_create(&ctx), DC_OK); }
-  ~Ctx() { dc_context_destroy(ctx); }
-};
+using dctest::Ctx;
 
 // A planner-like wandering path at flying height with portals facing along it.
 void random_path(int segments, unsigned seed, std::vector<dc_vec3>& keys, std::vector<dc_portal>& portals) {
@@ -85,13 +82,13 @@ TEST_P(TrackingSweep, SimulatedDroneStaysWithinPaperErrorBounds) {
   random_path(segments, seed, keys, portals);
   const auto ts = dc_default_trajectory_settings();
   dc_trajectory_id id{};
-  ASSERT_EQ(dc_trajectory_smooth(c.ctx, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &id), DC_OK)
-      << dc_last_error(c.ctx);
+  ASSERT_EQ(dc_trajectory_smooth(c.c, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &id), DC_OK)
+      << dc_last_error(c.c);
   const auto cs = dc_default_controller_settings();
   QuadrotorParams p = dronecine::sim::params_from(cs);
   p.gust_stddev = 0.05;  // light indoor air movement
   p.seed = seed;
-  const Flight f = fly(c.ctx, id, p, cs);
+  const Flight f = fly(c.c, id, p, cs);
   EXPECT_LT(f.mean_error, 0.1);
   EXPECT_LT(f.max_error, 0.4);
   RecordProperty("mean_error_mm", static_cast<int>(f.mean_error * 1000));
@@ -106,14 +103,14 @@ TEST_P(TrackingSweep, ModelMismatchStillTracks) {
   random_path(segments, seed, keys, portals);
   const auto ts = dc_default_trajectory_settings();
   dc_trajectory_id id{};
-  ASSERT_EQ(dc_trajectory_smooth(c.ctx, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &id), DC_OK);
+  ASSERT_EQ(dc_trajectory_smooth(c.c, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &id), DC_OK);
   const auto cs = dc_default_controller_settings();
   QuadrotorParams p = dronecine::sim::params_from(cs);
   // The real drone differs from the design model: slower attitude, more drag.
   p.attitude_time_constant *= 1.3;
   p.drag *= 1.4;
   p.vertical_time_constant *= 1.3;
-  const Flight f = fly(c.ctx, id, p, cs);
+  const Flight f = fly(c.c, id, p, cs);
   EXPECT_LT(f.mean_error, 0.1);
   EXPECT_LT(f.max_error, 0.4);
 }
@@ -126,16 +123,16 @@ TEST_P(TrackingSweep, SameInputsAndSeedGiveSameTrajectoryHash) {
   random_path(segments, seed, keys, portals);
   const auto ts = dc_default_trajectory_settings();
   dc_trajectory_id a{}, b{};
-  ASSERT_EQ(dc_trajectory_smooth(c.ctx, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &a), DC_OK);
-  ASSERT_EQ(dc_trajectory_smooth(c.ctx, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &b), DC_OK);
+  ASSERT_EQ(dc_trajectory_smooth(c.c, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &a), DC_OK);
+  ASSERT_EQ(dc_trajectory_smooth(c.c, keys.data(), portals.data(), static_cast<int32_t>(keys.size()), &ts, &b), DC_OK);
   const auto cs = dc_default_controller_settings();
   QuadrotorParams p = dronecine::sim::params_from(cs);
   p.gust_stddev = 0.2;
   p.seed = seed;
-  const Flight f1 = fly(c.ctx, a, p, cs), f2 = fly(c.ctx, b, p, cs);
+  const Flight f1 = fly(c.c, a, p, cs), f2 = fly(c.c, b, p, cs);
   EXPECT_EQ(f1.hash, f2.hash);
   p.seed = seed + 1;
-  EXPECT_NE(fly(c.ctx, a, p, cs).hash, f1.hash) << "the seed must matter when gusts are on";
+  EXPECT_NE(fly(c.c, a, p, cs).hash, f1.hash) << "the seed must matter when gusts are on";
 }
 
 INSTANTIATE_TEST_SUITE_P(Paths, TrackingSweep, ::testing::Combine(::testing::Values(3, 8, 20), ::testing::Values(1u, 2u, 3u)));
