@@ -9,6 +9,7 @@ namespace DroneCine.Smoke
     public static class AllocationSmoke
     {
         const double Dt = 1.0 / 30;
+        static int replanned;  // drone-steps that planned a new path
 
         static DroneState At(double x, double y, double z)
         {
@@ -29,6 +30,7 @@ namespace DroneCine.Smoke
             {
                 DroneOutput o;
                 if (!ctx.TryGetStepResult(tracked[i].Id, out o)) throw new Exception("no output for a tracked drone");
+                if (o.Replanned != 0) ++replanned;
                 // Kinematic drone: jump a step towards the goal.
                 var p = tracked[i].State.Position;
                 tracked[i].State.Position = new Vec3(p.X + (o.Goal.X - p.X) * 0.2, p.Y + (o.Goal.Y - p.Y) * 0.2, p.Z + (o.Goal.Z - p.Z) * 0.2);
@@ -53,14 +55,23 @@ namespace DroneCine.Smoke
                 var tracked = new[] { new TrackedDrone(master, At(7, 1.2, 1.4), 0), new TrackedDrone(slave, At(3, 2, 1.6), 0) };
                 var outs = new DroneOutput[4];
                 for (int k = 0; k < 100; ++k) Frame(ctx, k, a, b, tracked, outs);  // JIT, buffers grown
-                int replansBefore = outs[0].Replans + outs[1].Replans;
+                replanned = 0;
                 long before = GC.GetAllocatedBytesForCurrentThread();
-                for (int k = 100; k < 1100; ++k) Frame(ctx, k, a, b, tracked, outs);
+                for (int k = 100; k < 1100; ++k)
+                {
+                    // The shot asked again mid-way: the plan it causes must not allocate either.
+                    if (k == 500) ctx.RequestFraming(master, ViewRequest.Of(a, b));
+                    Frame(ctx, k, a, b, tracked, outs);
+                }
                 long bytes = GC.GetAllocatedBytesForCurrentThread() - before;
                 Assert.True(bytes == 0, "1000 frames allocated " + bytes + " managed bytes");
+                Assert.True(replanned > 0, "the measured frames include a replan");
+                // The counter does see the allocating convenience, so the zero above is a measurement.
+                long probe = GC.GetAllocatedBytesForCurrentThread();
+                ctx.StepResults();
+                Assert.True(GC.GetAllocatedBytesForCurrentThread() - probe > 0, "StepResults() allocates and is counted");
                 Assert.True(outs[0].Id.Equals(master) && outs[1].Id.Equals(slave), "outputs copied in drone order");
                 Assert.True(outs[0].Mode == DroneMode.Framing, "the master frames the actors");
-                Console.WriteLine("    (replans during the measured frames: " + (outs[0].Replans + outs[1].Replans - replansBefore) + ")");
             }
         }
 

@@ -18,10 +18,11 @@ namespace DroneCine
         }
 
         // Only the targets the request uses (TargetCount 1 or 2); other counts are the library's to refuse.
+        // The names are built only when throwing: a request per frame must not make garbage.
         static void RequireViewTargets(ViewRequest v, string name)
         {
-            if (v.TargetCount >= 1) RequireTarget(v.Target0, name + ".Target0");
-            if (v.TargetCount == 2) RequireTarget(v.Target1, name + ".Target1");
+            if (v.TargetCount >= 1 && v.Target0.IsNone) RequireTarget(v.Target0, name + ".Target0");
+            if (v.TargetCount == 2 && v.Target1.IsNone) RequireTarget(v.Target1, name + ".Target1");
         }
 
         public DroneId AddDrone(DroneSettings settings, DroneState initial)
