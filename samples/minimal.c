@@ -1,6 +1,7 @@
 /* minimal.c: the smallest complete use of libdronecine, and the install test.
  *
  *   With CMake: find_package(dronecine) and link dronecine::dronecine (tests/install does).
+ *   With pkg-config: cc minimal.c $(pkg-config --cflags --libs dronecine) -lm (sqrt is libm's).
  *   Usage: minimal path/to/scene.obj (default: studio.obj, shipped in samples/scenes/)
  *
  * It walks the header's user path once: create a context, load a scene, build the roadmap,

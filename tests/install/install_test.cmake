@@ -66,10 +66,10 @@ if(rc)
 endif()
 separate_arguments(flags UNIX_COMMAND "${flags}")
 get_filename_component(libdir "${installed_lib}" DIRECTORY)
-execute_process(COMMAND cc ${SOURCE_DIR}/samples/minimal.c ${flags} -Wl,-rpath,${libdir} -o ${work}/minimal-pc
+execute_process(COMMAND cc ${SOURCE_DIR}/samples/minimal.c ${flags} -lm -Wl,-rpath,${libdir} -o ${work}/minimal-pc
   RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc)
-  message(FATAL_ERROR "cc samples/minimal.c $(pkg-config --cflags --libs dronecine) failed:\n${err}")
+  message(FATAL_ERROR "cc samples/minimal.c $(pkg-config --cflags --libs dronecine) -lm failed:\n${err}")
 endif()
 execute_process(COMMAND ${work}/minimal-pc ${prefix}/share/dronecine/samples/scenes/studio.obj
   RESULT_VARIABLE rc OUTPUT_VARIABLE out)
