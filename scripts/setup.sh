@@ -10,7 +10,7 @@ PKGS=(build-essential cmake ninja-build ccache pkg-config git
       # run --video encodes with ffmpeg; the report.html test opens the page in chromium.
       # Both are optional at run time (clear message / skipped test without them) but CI
       # installs them so those paths are tested: about 45 s and 25 s of apt-get here.
-      ffmpeg chromium
+      ffmpeg chromium patchelf
       nodejs)  # the AR.Drone interop suite runs node-ar-drone (tests/interop)
 missing=()
 for p in "${PKGS[@]}"; do
