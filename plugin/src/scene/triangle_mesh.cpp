@@ -32,9 +32,9 @@ Vec3 within_reach(const Vec3& q, const char* where, size_t index) {
   return q;
 }
 
-bool import_mirrors(const MeshImport& import) { return import.up == UpAxis::YLeft; }
-
 }  // namespace
+
+bool import_mirrors(const MeshImport& import) { return import.up == UpAxis::YLeft; }
 
 geometry::Aabb TriangleMesh::bounds() const {
   geometry::Aabb b;
