@@ -28,10 +28,18 @@ namespace DroneCine.Smoke
             return string.Concat(snake.Split('_').Where(p => p.Length > 0).Select(p => char.ToUpperInvariant(p[0]) + p.Substring(1)));
         }
 
+        // Arrays whose elements the wrapper names instead of numbering: the first element's field.
+        static readonly Dictionary<string, string> NamedElements = new Dictionary<string, string>
+        {
+            { "DroneOutput.Clearance", "ClearanceStatic" },  // clearance[dc_hazard_kind]
+        };
+
         // C arrays are mirrored element by element: framed[2] -> Framed0, targets[2] -> Target0.
         static string ArrayMirror(Type t, string pascal, bool array)
         {
             if (!array) return pascal;
+            string named;
+            if (NamedElements.TryGetValue(t.Name + "." + pascal, out named)) return named;
             if (t.GetField(pascal + "0") != null) return pascal + "0";
             if (pascal.EndsWith("s") && t.GetField(pascal.Substring(0, pascal.Length - 1) + "0") != null)
                 return pascal.Substring(0, pascal.Length - 1) + "0";
