@@ -3,6 +3,8 @@
 // converged honestly, and solves the issue-13 counter-example Algorithm 1 misses.
 #include <gtest/gtest.h>
 
+#include "test_rng.hpp"
+
 #include <random>
 
 #include "common/error.hpp"
@@ -16,11 +18,6 @@ using geometry::TiltInterval;
 
 namespace {
 
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(uint64_t s) : g(s) {}
-  double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); }
-};
 
 OrientationSettings method(Method m) {
   OrientationSettings s;

@@ -2,6 +2,8 @@
 // never above the look-at initialisation's, roll 0, tilt in the interval.
 #include <gtest/gtest.h>
 
+#include "test_rng.hpp"
+
 #include <random>
 
 #include "common/error.hpp"
@@ -17,11 +19,6 @@ using geometry::TiltInterval;
 
 namespace {
 
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(uint64_t s) : g(s) {}
-  double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); }
-};
 
 CameraModel random_camera(Rng& r) {
   CameraModel c;
