@@ -11,7 +11,9 @@
 #include "trajectory/c4_system.hpp"
 
 using namespace dronecine::trajectory;
+using dronecine::trajectory::paths::keys_of;
 using dronecine::trajectory::paths::random_path;
+using dronecine::trajectory::paths::random_times;
 
 namespace {
 
@@ -19,20 +21,6 @@ namespace {
 void expect_close_relative(const Vec3& a, const Vec3& b, const char* what, int joint, int order) {
   const double scale = std::max({1.0, a.norm(), b.norm()});
   EXPECT_LE((a - b).norm(), 1e-6 * scale) << what << " at joint " << joint << ", order " << order;
-}
-
-KeyMatrix keys_of(const std::vector<Vec3>& v) {
-  KeyMatrix K(static_cast<int>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) K.row(static_cast<int>(i)) = v[i].transpose();
-  return K;
-}
-
-std::vector<double> random_times(int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> d(0.15, 4.0);
-  std::vector<double> T(static_cast<size_t>(n));
-  for (double& t : T) t = d(rng);
-  return T;
 }
 
 class C4Sweep : public ::testing::TestWithParam<std::tuple<int, unsigned>> {};

@@ -10,23 +10,11 @@
 #include "trajectory/jerk_problem.hpp"
 
 using namespace dronecine::trajectory;
+using dronecine::trajectory::paths::keys_of;
 using dronecine::trajectory::paths::random_path;
+using dronecine::trajectory::paths::random_times;
 
 namespace {
-
-KeyMatrix keys_of(const std::vector<Vec3>& v) {
-  KeyMatrix K(static_cast<int>(v.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) K.row(static_cast<int>(i)) = v[i].transpose();
-  return K;
-}
-
-std::vector<double> random_times(int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> d(0.15, 4.0);
-  std::vector<double> T(static_cast<size_t>(n));
-  for (double& t : T) t = d(rng);
-  return T;
-}
 
 class JerkSweep : public ::testing::TestWithParam<std::tuple<int, unsigned, StartState>> {};
 

@@ -4,9 +4,26 @@
 #include <random>
 #include <vector>
 
+#include "trajectory/c4_system.hpp"
 #include "trajectory/smoother.hpp"
 
 namespace dronecine::trajectory::paths {
+
+// Key points as the C4 system's matrix (row j = key point j).
+inline KeyMatrix keys_of(const std::vector<Vec3>& v) {
+  KeyMatrix K(static_cast<int>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) K.row(static_cast<int>(i)) = v[i].transpose();
+  return K;
+}
+
+// Segment durations from 0.15 to 4 s.
+inline std::vector<double> random_times(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> d(0.15, 4.0);
+  std::vector<double> T(static_cast<size_t>(n));
+  for (double& t : T) t = d(rng);
+  return T;
+}
 
 struct SamplePath {
   std::vector<Vec3> keys;
