@@ -48,7 +48,8 @@ namespace DroneCine.Smoke
             {
                 var d = DirectorSettings.Default();
                 Assert.Near(d.MaxScreenX, 0.9, 1e-12, "default max screen x");
-                Assert.Near(d.FrustumFarClip, 40, 1e-12, "default far clip (last field)");
+                Assert.Near(d.FrustumFarClip, 40, 1e-12, "default far clip");
+                Assert.Near(d.DronePrediction, 1, 1e-12, "default drone prediction (last field)");
                 d.PlannerThreads = 2;
                 d.Synchronous = 1;
                 ctx.DirectorSettings = d;

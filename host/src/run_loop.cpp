@@ -1,6 +1,8 @@
 #include "run_loop.hpp"
 
 #include "roadmap_host.hpp"
+#include "shot.hpp"
+#include "safety_report.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -68,6 +70,7 @@ ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, boo
   ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
   floor_z_ = info.floor_z;
   load_roadmap(quiet);
+  apply_scenario_safety(ctx, d);
   if (d.contains("framings"))
     ctx.check(dc_framing_library_load(ctx.get(), sc.resolve(d["framings"].get<std::string>()).c_str()),
               "loading the framing library");
@@ -233,7 +236,8 @@ void ScenarioRun::move_world(double t) {
     ctx_.check(dc_target_set_pose(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
     if (tg.path.empty() || std::hypot(tg.path.back().x - p.x(), tg.path.back().y - p.y()) > 0.05) tg.path.push_back(v3(p));
   }
-  for (auto& [id, o] : obstacles_) ctx_.check(dc_obstacle_move(ctx_.get(), id, o.centre(t), o.shape.yaw), "moving an obstacle");
+  for (auto& [id, o] : obstacles_)
+    ctx_.check(dc_obstacle_set_pose(ctx_.get(), id, o.centre(t), o.shape.yaw, o.velocity(t)), "moving an obstacle");
 }
 
 std::vector<dc_drone_output> ScenarioRun::director_step(double dt) {
@@ -361,15 +365,23 @@ ShotCamera ScenarioRun::camera_of(int i, int width, int height) const {
   return cam;
 }
 
+std::vector<dc_obstacle_desc> ScenarioRun::obstacles_at(double t) const {
+  std::vector<dc_obstacle_desc> out;
+  for (const auto& [id, o] : obstacles_) {
+    out.push_back(o.shape);
+    out.back().centre = o.centre(t);
+  }
+  return out;
+}
+
 std::vector<Prop> ScenarioRun::props_for(int i) const {
-  static const Rgb palette[] = {{50, 90, 200}, {200, 60, 60}, {60, 160, 80}, {160, 90, 190}};
   std::vector<Prop> props;
   for (size_t k = 0; k < targets_.size(); ++k) {
     Prop p;
     p.kind = Prop::Person;
     p.head = v3(targets_[k].track.position(t_));
     p.floor_z = floor_z_;
-    p.colour = palette[k % 4];
+    p.colour = actor_colour(static_cast<int>(k));
     props.push_back(p);
   }
   for (size_t k = 0; k < drones_.size(); ++k) {

@@ -288,7 +288,7 @@ TEST(DirectorAsync, RemovingADroneOrHoldingWhileItsPlanRunsIsSafe) {
   load_studio(ctx.c);
   auto s = two_shot(ctx.c);
   const auto ds = dc_default_drone_settings();
-  const auto st2 = at(3, 2, 1.5);
+  const auto st2 = at(5, 1.2, 1.4);
   dc_drone_id held{};
   ASSERT_EQ(dc_drone_add(ctx.c, &ds, &st2, &held), DC_OK);
   s.tracked.push_back({held, st2, 0});
@@ -311,7 +311,8 @@ TEST(DirectorAsync, RemovingADroneOrHoldingWhileItsPlanRunsIsSafe) {
   const auto& h = output_of(ctx.c, held);
   EXPECT_EQ(h.mode, DC_MODE_IDLE);
   EXPECT_EQ(h.replans, 0);
-  EXPECT_LT(dist(h.goal, {3, 2, 1.5}), 1e-9) << "the held drone stays put";
+  EXPECT_LT(dist(h.goal, {5, 1.2, 1.4}), 1e-9) << "the held drone stays put (safety flags " << h.safety_flags
+                                             << ", threat " << h.threat_kind << ")";
   dc_vec3 buf[4];
   int32_t written = -1;
   ASSERT_EQ(dc_drone_sample_trajectory(ctx.c, held, 4, buf, &written), DC_OK);
@@ -354,7 +355,7 @@ TEST(DirectorAsync, ReplacingTheSceneAndRoadmapWhileAPlanRunsIsSafe) {
   ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &again), DC_OK);
   // The engine thread moves the obstacle every frame while the worker plans around it.
   for (int k = 0; k < 20; ++k) {
-    ASSERT_EQ(dc_obstacle_move(ctx.c, ob, {2 + 0.05 * k, 8, 1.5}, 0), DC_OK);
+    ASSERT_EQ(dc_obstacle_set_pose(ctx.c, ob, {2 + 0.05 * k, 8, 1.5}, 0, {2.5, 0, 0}), DC_OK);
     ASSERT_EQ(step(ctx.c, s.tracked), DC_OK) << dc_last_error(ctx.c);
     fly(ctx.c, s.tracked);
   }

@@ -8,9 +8,12 @@
 #include <random>
 #include <unistd.h>
 
+#include "sample_scene.hpp"
 #include "common/error.hpp"
+#include "roadmap/dynamic_tags.hpp"
 #include "roadmap/roadmap.hpp"
 #include "roadmap/roadmap_cache.hpp"
+#include "scene/obstacles.hpp"
 #include "scene/scene.hpp"
 
 using namespace dronecine;
@@ -19,12 +22,7 @@ using geometry::Vec3;
 
 namespace {
 
-std::unique_ptr<scene::Scene> load(const std::string& name) {
-  scene::SceneSettings s;
-  s.floor_z = 0.0;
-  auto mesh = scene::load_mesh_file(std::string(DC_SAMPLES_DIR) + "/scenes/" + name, s.import);
-  return std::make_unique<scene::Scene>(std::move(mesh), s);
-}
+using dctest::load_sample_scene;
 
 BuildParams fast_params(uint64_t seed = 1) {
   BuildParams p;
@@ -36,7 +34,7 @@ BuildParams fast_params(uint64_t seed = 1) {
 
 struct Studio : ::testing::Test {
   static void SetUpTestSuite() {
-    scene_ = load("studio.obj").release();
+    scene_ = load_sample_scene("studio.obj").release();
     map_ = new Roadmap(build_roadmap(*scene_, fast_params()));
   }
   static void TearDownTestSuite() {
@@ -78,6 +76,54 @@ TEST_F(Studio, FreeSpaceIsMostlyCovered) {
   }
   ASSERT_GT(safe, 300);
   EXPECT_GT(static_cast<double>(in) / safe, 0.95) << in << " of " << safe;
+}
+
+// Region tagging walks the sphere grid, culling blocks of cells: it must tag exactly the
+// spheres the plain test over every sphere tags -- boxes, single half-spaces, open frustums
+// (no far plane) and regions reaching outside the scene.
+TEST_F(Studio, RegionTaggingThroughTheGridMatchesEverySphereTested) {
+  const double dr = map_->params().drone_radius;
+  const auto& spheres = map_->spheres();
+  const auto& b = scene_->bounds();
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0, 1), n(-1, 1);
+  const auto point = [&] { return Vec3(b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)) * 1.4 - Vec3::Constant(0.2))); };
+  const scene::ObstacleSet none;
+  int touched = 0, untouched = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    ConvexRegion r;
+    const Vec3 c = point();
+    if (trial % 3 == 0) {  // a box
+      const Vec3 h = Vec3(u(rng), u(rng), u(rng)) * 2.0;
+      for (int i = 0; i < 3; ++i) {
+        r.planes.push_back({Vec3::Unit(i), c[i] + h[i]});
+        r.planes.push_back({-Vec3::Unit(i), -(c[i] - h[i])});
+      }
+    } else if (trial % 3 == 1) {  // a half-space
+      const Vec3 nrm = Vec3(n(rng), n(rng), n(rng)).normalized();
+      r.planes.push_back({nrm, nrm.dot(c)});
+    } else {  // a frustum seen from c along a random direction, without a far plane
+      const Vec3 f = Vec3(n(rng), n(rng), n(rng)).normalized();
+      const Vec3 s = f.cross(Vec3::UnitZ()).norm() > 1e-3 ? Vec3(f.cross(Vec3::UnitZ()).normalized()) : Vec3::UnitX();
+      const Vec3 up = s.cross(f);
+      for (const Vec3& side : {s, Vec3(-s), up, Vec3(-up)}) {
+        const Vec3 nrm = (side - 0.5 * f).normalized();
+        r.planes.push_back({nrm, nrm.dot(c)});
+      }
+      r.planes.push_back({-f, -f.dot(c) - 0.3});
+    }
+    Tags tags(*map_);
+    tags.set_regions({r});
+    tags.update(*map_, none);
+    const ConvexRegion checked = checked_region(r, 0);
+    for (size_t k = 0; k < spheres.size(); ++k) {
+      const bool expected = sphere_touches_region(checked, spheres[k].centre, spheres[k].radius + dr);
+      ASSERT_EQ(tags.sphere_blocked(static_cast<int32_t>(k)), expected) << "trial " << trial << " sphere " << k;
+      (expected ? touched : untouched) += 1;
+    }
+  }
+  EXPECT_GT(touched, 100);
+  EXPECT_GT(untouched, 100);
 }
 
 TEST_F(Studio, PortalsLieOnBothSpheresAndEdgesInsideTheirSphere) {
@@ -130,7 +176,7 @@ TEST_F(Studio, VisibilityIsSymmetricAndAgreesWithIndependentRays) {
 class Determinism : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
-  auto sc = load("studio.obj");
+  auto sc = load_sample_scene("studio.obj");
   auto p1 = fast_params(GetParam());
   p1.threads = 1;
   auto p2 = p1;
@@ -147,7 +193,7 @@ TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
 INSTANTIATE_TEST_SUITE_P(Seeds, Determinism, ::testing::Values(1u, 2u, 99u));
 
 TEST(RoadmapParams, BadValuesAreRefusedByName) {
-  auto sc = load("studio.obj");
+  auto sc = load_sample_scene("studio.obj");
   BuildParams p;
   p.drone_radius = -1;
   try {
@@ -166,7 +212,7 @@ TEST(RoadmapParams, BadValuesAreRefusedByName) {
 }
 
 TEST(RoadmapBuild, CancellationReturnsPromptlyWithCancelled) {
-  auto sc = load("bench_high_30x30x5.obj");
+  auto sc = load_sample_scene("bench_high_30x30x5.obj");
   for (const char* stop_in : {"spheres", "visibility"}) {
     int calls = 0;
     auto t0 = std::chrono::steady_clock::now();
@@ -192,7 +238,7 @@ TEST(RoadmapBuild, CancellationReturnsPromptlyWithCancelled) {
 }
 
 TEST(RoadmapBuild, ProgressIsMonotoneAndEndsAtOne) {
-  auto sc = load("studio.obj");
+  auto sc = load_sample_scene("studio.obj");
   double last = -1;
   bool mono = true;
   build_roadmap(*sc, fast_params(), [&](double f, const char*) {
@@ -210,7 +256,7 @@ class Cache : public ::testing::Test {
     dir_ = std::filesystem::temp_directory_path() / ("dc_roadmap_cache_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
     path_ = (dir_ / "studio.dcrm").string();
-    scene_ = load("studio.obj");
+    scene_ = load_sample_scene("studio.obj");
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::filesystem::path dir_;
@@ -262,7 +308,7 @@ TEST_F(Cache, TruncatedStaleAndOtherParamsAreRejected) {
   } catch (const Error& e) {
     EXPECT_EQ(e.status(), Status::BadFormat);
   }
-  auto other = load("bench_low_18x18x4.obj");
+  auto other = load_sample_scene("bench_low_18x18x4.obj");
   save_roadmap(build_roadmap(*scene_, fast_params()), path_);
   auto r = load_or_build(*other, fast_params(), path_, {});
   EXPECT_EQ(r.outcome, CacheOutcome::RejectedAndRebuilt);
@@ -271,7 +317,7 @@ TEST_F(Cache, TruncatedStaleAndOtherParamsAreRejected) {
 
 TEST(RoadmapScale, SampleScenesBuildWithPaperSizedCounts) {
   for (const char* name : {"bench_medium_12x18x4.obj", "bench_high_30x30x5.obj"}) {
-    auto sc = load(name);
+    auto sc = load_sample_scene(name);
     const auto t0 = std::chrono::steady_clock::now();
     const Roadmap m = build_roadmap(*sc, BuildParams{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

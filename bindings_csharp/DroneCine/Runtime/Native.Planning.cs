@@ -25,6 +25,7 @@ namespace DroneCine
         public double SingleTargetScreenY;   // screen y of slaves' one-target framings; default 0.15
         public double StandbyScreenX;        // +-x of the targets for a slave standing by; default 0.3
         public double FrustumFarClip;        // m: reach of the master's shot as a region; default 40
+        public double DronePrediction;       // s: other drones' planning boxes reach this far ahead; default 1
 
         public static DirectorSettings Default() { return Native.dc_default_director_settings(); }
     }

@@ -12,7 +12,8 @@ namespace DroneCine
         Capacity = 12, Internal = 13
     }
 
-    public enum UpAxis : int { Z = 0, Y = 1 }
+    /// <summary>A mesh's frame: Z (dronecine's), Y (right-handed Y up: glTF, Godot), YLeft (left-handed Y up: Unity).</summary>
+    public enum UpAxis : int { Z = 0, Y = 1, YLeft = 2 }
     public enum ShapeKind : int { Sphere = 0, Box = 1, Capsule = 2 }
     public enum HitKind : int { None = 0, Mesh = 1, Obstacle = 2 }
 
@@ -121,7 +122,7 @@ namespace DroneCine
 
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern ObstacleDesc dc_default_obstacle_desc();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_add(ContextHandle ctx, ref ObstacleDesc d, out ObstacleId id);
-        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_move(ContextHandle ctx, ObstacleId id, Vec3 centre, double yaw);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_set_pose(ContextHandle ctx, ObstacleId id, Vec3 centre, double yaw, Vec3 velocity);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_remove(ContextHandle ctx, ObstacleId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_obstacle_count(ContextHandle ctx, out int count);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_obstacle_is_valid(ContextHandle ctx, ObstacleId id);

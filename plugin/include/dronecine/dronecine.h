@@ -14,7 +14,13 @@
  *
  * Conventions (docs/conventions.md):
  * - Units: metres, seconds, radians unless a name ends in _deg. World frame: right-handed,
- *   Z up. A camera with yaw 0 and tilt 0 looks along +Y, +X is screen right.
+ *   Z up. A camera with yaw 0 and tilt 0 looks along +Y, +X is screen right; yaw is about
+ *   +Z, positive turns left (counter-clockwise seen from above).
+ * - Engine frames (dc_up_axis converts meshes; the C# wrapper's UnityFrame converts poses):
+ *   glTF/Godot (right-handed, Y up, -Z forward): p = (x, -z, y). Unity (left-handed, Y up,
+ *   +Z forward): p = (x, z, y), and dronecine yaw = -(Unity yaw about +Y), so a Unity yaw of
+ *   +90 degrees (facing Unity +x) is dronecine yaw -pi/2 (facing +X); Unity pitch > 0 looks
+ *   down, dronecine tilt > 0 looks up.
  * - Every call returns dc_status (DC_OK = 0). On failure dc_last_error(ctx) holds a sentence
  *   naming the bad argument and its value. No exception ever crosses this boundary, and the
  *   context stays usable after any error.
@@ -59,9 +65,10 @@ extern "C" {
 /* The rule: DC_ABI_VERSION changes whenever a struct layout, an enum value or a function
  * signature or name changes, so a wrapper built for one version never calls into another.
  * Wrappers compare it with dc_abi_version() at load and refuse a mismatch. 2: the header
- * reordering and renames of issue 15. 3: dc_drone_output.plan_pending and the director's
- * planning settings (issue 14). */
-#define DC_ABI_VERSION 3
+ * reordering and renames of issue 15. 3: dc_obstacle_set_pose, the safety settings and
+ * dc_drone_output's safety fields, dc_trajectory_settings.solver, DC_UP_Y_LEFT for Unity's
+ * frame. 4: dc_drone_output.plan_pending and the director's planning settings (issue 14). */
+#define DC_ABI_VERSION 4
 
 /* ------------------------------------------------------------------------------------ */
 /* Basic types and ids                                                                  */
@@ -127,8 +134,10 @@ DC_API const char* dc_status_name(int32_t status);
 /* ------------------------------------------------------------------------------------ */
 
 typedef enum dc_up_axis {
-  DC_UP_Z = 0, /* the plugin's frame: nothing converted */
-  DC_UP_Y = 1, /* Unity / glTF / BVH: (x, y, z) -> (x, -z, y) */
+  DC_UP_Z = 0,      /* the plugin's frame: nothing converted */
+  DC_UP_Y = 1,      /* right-handed Y up (glTF 2.0, Godot, BVH): (x, y, z) -> (x, -z, y) */
+  DC_UP_Y_LEFT = 2, /* left-handed Y up (Unity: x right, y up, z forward): (x, y, z) -> (x, z, y),
+                     * a mirror, so triangle winding is reversed to keep normals outward */
   DC_UP_AXIS_FORCE32 = 0x7fffffff
 } dc_up_axis;
 
@@ -192,8 +201,10 @@ typedef struct dc_obstacle_desc {
 
 DC_API dc_obstacle_desc dc_default_obstacle_desc(void);
 DC_API dc_status dc_obstacle_add(dc_context* ctx, const dc_obstacle_desc* desc, dc_obstacle_id* out_id);
-/* Moves an obstacle: new centre and yaw; shape and size stay. */
-DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw);
+/* An obstacle's pose now: centre (m, world frame), yaw (rad about Z) and velocity (m/s, world
+ * frame; zero for a still prop). Shape and size stay. The director predicts the obstacle on
+ * at this velocity over its safety horizon (dc_safety_settings) and keeps drones clear of it. */
+DC_API dc_status dc_obstacle_set_pose(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw, dc_vec3 velocity);
 DC_API dc_status dc_obstacle_remove(dc_context* ctx, dc_obstacle_id id);
 /* 1 if id names a live obstacle of ctx, else 0 (NULL ctx, null, stale or never issued). */
 DC_API int32_t dc_obstacle_is_valid(const dc_context* ctx, dc_obstacle_id id);
@@ -429,17 +440,56 @@ DC_API dc_status dc_drone_make_master(dc_context* ctx, dc_drone_id drone);
 /* The frame: dc_step (director)                                                        */
 /* ------------------------------------------------------------------------------------ */
 
+/* What a drone keeps clear of, as indexed in dc_drone_output.clearance. */
+typedef enum dc_hazard_kind {
+  DC_HAZARD_STATIC = 0,   /* the scene's static mesh */
+  DC_HAZARD_OBSTACLE = 1, /* dynamic obstacles, predicted at their velocity */
+  DC_HAZARD_DRONE = 2,    /* other drones (their centre to this drone's centre, minus their radius) */
+  DC_HAZARD_BOUNDS = 3,   /* the flight bounds, floor and ceiling */
+  DC_HAZARD_REGION = 4,   /* the caller's no-fly regions (dc_roadmap_set_regions) */
+  DC_HAZARD_TARGET = 5,   /* actors: a vertical capsule from the framed point down to the floor */
+  DC_HAZARD_KIND_FORCE32 = 0x7fffffff
+} dc_hazard_kind;
+#define DC_HAZARD_KIND_COUNT 6
+
+typedef enum dc_safety_flag {
+  DC_SAFETY_FILTERED = 1, /* the last-line filter changed the controller's command */
+  DC_SAFETY_DODGING = 2,  /* a moving hazard is predicted at the goal: flying to a dodge point */
+  DC_SAFETY_ESCAPING = 4, /* inside radius + margin of something: leaving along rising clearance */
+  DC_SAFETY_FLAG_FORCE32 = 0x7fffffff
+} dc_safety_flag;
+
+/* How every drone of the context is kept clear of everything it knows about: static
+ * geometry, obstacles (predicted at their velocity), other drones, the bounds, the caller's
+ * no-fly regions and actors. Safety wins over framing. */
+typedef struct dc_safety_settings {
+  int32_t size;          /* sizeof(dc_safety_settings) */
+  double margin;         /* m kept beyond each drone's radius, [0, 5]; default 0.2 */
+  double horizon;        /* s of constant-velocity prediction, [0.5, 30]; default 2.5 */
+  double brake_fraction; /* of g tan(max_tilt) the filter counts on to brake, (0, 1]; default 0.7 */
+  double target_radius;  /* m, an actor's body radius, [0, 2]; default 0.3 */
+  int32_t filter;        /* 1: the last-line filter shapes every command (default); 0: off (diagnostics) */
+} dc_safety_settings;
+
+DC_API dc_safety_settings dc_default_safety_settings(void);
+DC_API dc_status dc_safety_set(dc_context* ctx, const dc_safety_settings* settings);
+DC_API dc_status dc_safety_get(dc_context* ctx, dc_safety_settings* out);
+
 typedef struct dc_tracked_drone {
   dc_drone_id id;
   dc_drone_state state;
   double gimbal_tilt; /* rad, as measured */
 } dc_tracked_drone;
 
-/* How the director plans. Asynchronous (the default): requests and replans are planned
- * and smoothed on the library's worker threads, dc_step never waits for them, and a drone
- * takes up its new curve in the first dc_step after it is ready (dc_drone_output.plan_pending
- * says which drones wait). Synchronous: dc_step plans inline, so the same inputs give the
- * same trajectories on every machine (tests, deterministic replay). The numbers are the
+/* How the director plans. Asynchronous (what dc_context_create gives, for engines): requests
+ * and replans are planned and smoothed on the library's worker threads from a snapshot of the
+ * director's roadmap overlay and the obstacles taken when the plan is asked for; dc_step never
+ * waits for them, and a drone takes up its new curve in the first dc_step after it is ready
+ * (dc_drone_output.plan_pending says which drones wait). Meanwhile the drone keeps following
+ * its current curve or holds station, and the safety layer (dodge, escape, filter) runs on it
+ * in every dc_step. Synchronous (what the host and the tests use unless told otherwise):
+ * dc_step plans inline, so the same inputs give the same trajectories on every machine
+ * (deterministic replay, the host's trajectory hash). The numbers are the
  * director's tuning, each with its unit and why it was chosen in docs/director.md. */
 typedef struct dc_director_settings {
   int32_t size;                   /* sizeof(dc_director_settings) */
@@ -459,6 +509,7 @@ typedef struct dc_director_settings {
   double single_target_screen_y;  /* screen y of slaves' one-target framings; default 0.15 */
   double standby_screen_x;        /* +-x of the targets for a slave standing by; default 0.3 */
   double frustum_far_clip;        /* m: reach of the master's shot as a region; default 40 */
+  double drone_prediction;        /* s: other drones' planning boxes reach this far ahead; default 1 */
 } dc_director_settings;
 
 DC_API dc_director_settings dc_default_director_settings(void);
@@ -480,10 +531,13 @@ typedef struct dc_planning_stats {
 DC_API dc_status dc_director_get_planning_stats(dc_context* ctx, dc_planning_stats* out);
 
 /* Advances the director by dt seconds (0 < dt <= 1) with the tracked drones (drones not
- * listed keep their last state). Replans when a path would collide or the targets moved.
- * Never waits for planning unless dc_director_settings.synchronous is set. An asynchronous
- * plan that failed with an error is reported by the dc_step that receives it: that step's
- * outputs are complete and its status and dc_last_error name the plan's error. */
+ * listed keep their last state). Replans when a path would collide or the targets moved;
+ * moves a drone out of a moving hazard's predicted way; every command it returns has passed
+ * the safety filter (dc_safety_settings). Never changes the caller's roadmap regions.
+ * Never waits for planning unless dc_director_settings.synchronous is set: the safety layer
+ * runs in every step, also for a drone whose plan is pending. An asynchronous plan that
+ * failed with an error is reported by the dc_step that receives it: that step's outputs are
+ * complete and its status and dc_last_error name the plan's error. */
 DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tracked, int32_t count);
 
 /* ------------------------------------------------------------------------------------ */
@@ -509,9 +563,9 @@ typedef enum dc_plan_status {
 } dc_plan_status;
 
 typedef enum dc_smooth_status {
-  DC_SMOOTH_OPTIMAL = 0,        /* Ipopt converged */
+  DC_SMOOTH_OPTIMAL = 0,        /* the solver converged */
   DC_SMOOTH_APPROXIMATE = 1,    /* iteration limit / acceptable stop: best feasible iterate */
-  DC_SMOOTH_SOLVER_FAILED = 2,  /* Ipopt failed: the curve through the given key points */
+  DC_SMOOTH_SOLVER_FAILED = 2,  /* the solver failed: the curve through the given key points */
   DC_SMOOTH_NOT_OPTIMISED = 3,  /* no free key point, or optimise = 0 */
   DC_SMOOTH_STATUS_FORCE32 = 0x7fffffff
 } dc_smooth_status;
@@ -540,8 +594,16 @@ typedef struct dc_drone_output {
   int32_t framed_count;    /* targets the camera frames now (0: none) */
   dc_target_id framed[2];  /* ... which ones */
   dc_vec2 framed_screen[2];/* ... and where on screen they are wanted */
+  /* Safety (docs/safety.md). Per dc_hazard_kind, m from the drone's centre (tracked state) to
+   * the nearest surface of that kind; a value below the drone's radius means contact; +inf
+   * when there is none of that kind. */
+  double clearance[DC_HAZARD_KIND_COUNT];
+  int32_t safety_flags;    /* dc_safety_flag bits of this step */
+  int32_t threat_kind;     /* dc_hazard_kind of the hazard predicted at the goal or drone, -1 none */
+  double threat_time;      /* s until it is predicted within radius + margin + 0.25 m */
   int32_t plan_pending;    /* 1 while a plan for this drone runs on a worker: meanwhile it keeps
-                            * flying its current curve, or holds station if it has none */
+                            * flying its current curve, or holds station if it has none,
+                            * with the safety layer on as always */
 } dc_drone_output;
 
 /* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,
@@ -944,6 +1006,12 @@ static const dc_trajectory_id DC_NULL_TRAJECTORY_ID = DC_NULL_ID;
  * go straight in): centre (metres, world frame), normal (non-zero, need not be unit), radius
  * (metres, >= 0; 0 pins the point); sphere_a / sphere_b are ignored here. */
 
+/* Both solve the same banded problem to the same optimum (within 1e-8 in jerk, tested). */
+typedef enum dc_smooth_solver {
+  DC_SMOOTH_SOLVER_INTERIOR_POINT = 0, /* default: band Cholesky interior point, the fastest */
+  DC_SMOOTH_SOLVER_IPOPT = 1,          /* Ipopt (MUMPS), the reference */
+  DC_SMOOTH_SOLVER_FORCE32 = 0x7fffffff
+} dc_smooth_solver;
 
 typedef struct dc_trajectory_settings {
   int32_t size;             /* sizeof(dc_trajectory_settings) */
@@ -952,12 +1020,13 @@ typedef struct dc_trajectory_settings {
   double nominal_speed;     /* m/s, > 0; cruise speed turning segment lengths into durations; default 1.5 */
   double min_segment_time;  /* s, > 0; default 0.2 */
   int32_t optimise;         /* 1: move key points within portals (default); 0: interpolate only */
-  int32_t max_iterations;   /* Ipopt iterations, 1..100000; default 100 */
-  double tolerance;         /* Ipopt relative tolerance on the O(1)-scaled objective, > 0; default 1e-6 */
+  int32_t max_iterations;   /* solver iterations, 1..100000; default 100 */
+  double tolerance;         /* relative tolerance on the O(1)-scaled objective (Ipopt's tol), > 0; default 1e-6 */
   dc_vec3 start_velocity;     /* m/s at the first key point; default 0 (start at rest). A drone
                                  replanning in flight passes its own so the curve leaves the way
                                  it flies; |v| <= max_speed */
   dc_vec3 start_acceleration; /* m/s^2 at the first key point; default 0; |a| <= max_acceleration */
+  int32_t solver;             /* dc_smooth_solver; default DC_SMOOTH_SOLVER_INTERIOR_POINT */
 } dc_trajectory_settings;
 
 DC_API dc_trajectory_settings dc_default_trajectory_settings(void);
@@ -978,7 +1047,7 @@ typedef struct dc_trajectory_info {
   int32_t status;              /* dc_smooth_status */
   int32_t retimed;             /* 1 if sections were slowed to respect the limits */
   int32_t segment_count;
-  int32_t iterations;          /* Ipopt iterations */
+  int32_t iterations;          /* solver iterations */
   double duration;             /* s */
   double length;               /* m, arc length */
   double jerk_interpolating;   /* m^2/s^5: jerk integral through the given key points, allocated times */

@@ -26,6 +26,7 @@ dc_director_settings to_c(const director::DirectorSettings& d) {
   s.single_target_screen_y = d.single_target_screen_y;
   s.standby_screen_x = d.standby_screen_x;
   s.frustum_far_clip = d.frustum_far_clip;
+  s.drone_prediction = d.drone_prediction;
   return s;
 }
 
@@ -49,6 +50,7 @@ director::DirectorSettings from_c(const dc_director_settings& s) {
   d.single_target_screen_y = s.single_target_screen_y;
   d.standby_screen_x = s.standby_screen_x;
   d.frustum_far_clip = s.frustum_far_clip;
+  d.drone_prediction = s.drone_prediction;
   return d;
 }
 

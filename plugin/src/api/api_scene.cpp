@@ -8,8 +8,9 @@ namespace {
 
 scene::SceneSettings convert(const dc_scene_settings& s) {
   scene::SceneSettings out;
-  if (s.up_axis != DC_UP_Z && s.up_axis != DC_UP_Y)
-    fail(Status::InvalidArgument, "settings->up_axis must be DC_UP_Z (0) or DC_UP_Y (1), got ", s.up_axis);
+  if (s.up_axis != DC_UP_Z && s.up_axis != DC_UP_Y && s.up_axis != DC_UP_Y_LEFT)
+    fail(Status::InvalidArgument, "settings->up_axis must be DC_UP_Z (0), DC_UP_Y (1) or DC_UP_Y_LEFT (2), got ",
+         s.up_axis);
   out.import.up = static_cast<scene::UpAxis>(s.up_axis);
   out.import.scale = s.scale;
   if (s.has_floor) out.floor_z = s.floor_z;
@@ -182,10 +183,10 @@ DC_API dc_status dc_obstacle_add(dc_context* ctx, const dc_obstacle_desc* desc, 
   });
 }
 
-DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw) {
-  return guarded(ctx, "dc_obstacle_move", [&] {
+DC_API dc_status dc_obstacle_set_pose(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw, dc_vec3 velocity) {
+  return guarded(ctx, "dc_obstacle_set_pose", [&] {
     require_finite(yaw, "yaw");
-    require_scene(ctx).obstacles().move(to_id(id), to_vec(centre, "centre"), yaw);
+    require_scene(ctx).obstacles().set_pose(to_id(id), to_vec(centre, "centre"), yaw, to_vec(velocity, "velocity"));
   });
 }
 

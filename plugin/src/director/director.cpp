@@ -6,6 +6,7 @@
 
 #include "common/error.hpp"
 #include "orientation/feasible_orientation.hpp"
+#include "safety/prediction.hpp"
 #include "toric/drone_toric_space.hpp"
 #include "toric/toric_surface.hpp"
 
@@ -79,6 +80,7 @@ void validate(const DirectorSettings& s) {
   non_negative(s.drone_clearance, "drone_clearance", "metres");
   non_negative(s.fallback_grace, "fallback_grace", "seconds");
   non_negative(s.coordination_tolerance, "coordination_tolerance", "(metres and radians)");
+  non_negative(s.drone_prediction, "drone_prediction", "seconds");
   non_negative(s.fallback_region_margin, "fallback_region_margin", "metres");
   non_negative(s.lead_in_min_distance, "lead_in_min_distance", "metres");
   if (!(s.max_screen_x > 0 && s.max_screen_x <= 1))
@@ -249,28 +251,6 @@ void Director::set_framing_library(framing::FramingLibrary lib) {
   coord_stats_ = {};
 }
 
-std::vector<roadmap::ConvexRegion> Director::plan_regions(Id self, bool slave) const {
-  // Every drone plans around the others (a box of both radii plus a margin about each), and
-  // slaves also around the master's shot (section 7.3, figure 10).
-  std::vector<roadmap::ConvexRegion> regions;
-  if (slave)
-    if (auto f = master_frustum_region()) regions.push_back(*f);
-  const Drone& me = drones_.get(self);
-  drones_.for_each([&](Id other, const Drone& o) {
-    if (other == self) return;
-    const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
-    roadmap::ConvexRegion box;
-    for (int axis = 0; axis < 3; ++axis) {
-      Vec3 n = Vec3::Zero();
-      n[axis] = 1;
-      box.planes.push_back({n, o.state.position[axis] + h});
-      box.planes.push_back({-n, -(o.state.position[axis] - h)});
-    }
-    regions.push_back(box);
-  });
-  return regions;
-}
-
 void Director::step(const World& world, double dt, const std::vector<Tracked>& tracked) {
   if (!(dt > 0 && dt <= 1.0)) fail(Status::InvalidArgument, "dt must be in (0, 1] seconds, got ", dt);
   for (size_t i = 0; i < tracked.size(); ++i)
@@ -281,12 +261,11 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
     d.state = t.state;
   }
   receive_plans();
-  const bool tagged = world.map && world.tags && world.scene;
   const auto update = [&](Id id, Drone& d, bool slave) {
-    // Synchronous: every drone's regions are tagged before it is looked at, as always.
-    // Asynchronous: only when its path check needs them (plans take the regions by value),
-    // which spares a re-tag of the roadmap per drone and frame.
-    if (tagged && settings_.synchronous) tag_regions(world, id, slave);
+    // Synchronous: every drone's overlay is tagged before it is looked at, as always.
+    // Asynchronous: only when its path check needs it (plans take the overlay's regions by
+    // value), which spares a re-tag of the roadmap per drone and frame.
+    if (settings_.synchronous) prepare_overlay(world, id, slave);
     update_drone(world, id, d, dt, slave);
   };
   // The master first: the slaves plan around where it films from.
@@ -297,11 +276,6 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
   drones_.for_each([&](Id id, Drone& d) {
     if (d.spec.role != Role::Master) update(id, d, true);
   });
-  if (tagged && regions_tagged_) {
-    world.tags->set_regions({});
-    world.tags->update(*world.map, world.scene->obstacles());
-    regions_tagged_ = false;
-  }
   // Plans that landed for drones removed, held or re-asked meanwhile.
   plan_stats_.discarded += static_cast<int64_t>(received_.size());
   received_.clear();
@@ -309,15 +283,47 @@ void Director::step(const World& world, double dt, const std::vector<Tracked>& t
   drones_.for_each([&](Id, const Drone& d) { plan_stats_.pending += d.pending_ticket != 0; });
 }
 
-void Director::tag_regions(const World& w, Id id, bool slave) {
-  w.tags->set_regions(plan_regions(id, slave));
-  w.tags->update(*w.map, w.scene->obstacles());
-  regions_tagged_ = true;
+std::vector<roadmap::ConvexRegion> Director::overlay_regions(const World& world, Id self, bool slave) const {
+  // The caller's no-fly regions come first and are never dropped; then every other drone (a
+  // box of both radii plus a margin about it and where it is heading), slaves also around the
+  // master's shot (section 7.3, figure 10), and where moving obstacles will be.
+  std::vector<roadmap::ConvexRegion> regions = world.tags->regions();
+  if (slave)
+    if (auto f = master_frustum_region()) regions.push_back(*f);
+  const Drone& me = drones_.get(self);
+  drones_.for_each([&](Id other, const Drone& o) {
+    if (other == self) return;
+    const double h = me.spec.radius + o.spec.radius + settings_.drone_clearance;
+    const Vec3 ahead = o.state.position + o.state.velocity * settings_.drone_prediction;
+    roadmap::ConvexRegion box;
+    for (int axis = 0; axis < 3; ++axis) {
+      Vec3 n = Vec3::Zero();
+      n[axis] = 1;
+      box.planes.push_back({n, std::max(o.state.position[axis], ahead[axis]) + h});
+      box.planes.push_back({-n, -(std::min(o.state.position[axis], ahead[axis]) - h)});
+    }
+    regions.push_back(box);
+  });
+  safety::Surroundings env;
+  env.scene = world.scene;
+  for (auto& r : safety::swept_regions(env, safety_.horizon, safety_.margin)) regions.push_back(std::move(r));
+  return regions;
 }
 
-bool Director::path_still_valid(const World& w, const Drone& d) const {
+void Director::prepare_overlay(const World& world, Id self, bool slave) {
+  if (!(world.map && world.tags && world.scene)) return;
+  if (overlay_map_ != world.map || overlay_.flags_size() != static_cast<size_t>(world.map->node_count())) {
+    overlay_ = roadmap::Tags(*world.map);
+    overlay_map_ = world.map;
+  }
+  caller_regions_ = world.tags->regions().size();
+  overlay_.set_regions(overlay_regions(world, self, slave));
+  overlay_.update(*world.map, world.scene->obstacles());
+}
+
+bool Director::path_still_valid(const World& w, const Drone& d) {
   // Only the part still ahead matters: a moving obstacle behind the drone is no reason to replan.
-  const auto validity = plan::check_path(plan::PlanInputs{*w.map, *w.tags, *w.scene}, d.path);
+  const auto validity = plan::check_path(plan::PlanInputs{*w.map, overlay_, *w.scene}, d.path);
   if (validity.valid) return true;
   const double done = d.follower ? d.follower->last().closest_u / std::max(1e-9, d.follower->last().length) : 0.0;
   const double bad_at = static_cast<double>(validity.first_bad_segment + 1) / std::max<size_t>(1, d.path.points.size() - 1);
@@ -331,18 +337,7 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
   d.since_plan += dt;
   for (auto it = d.excluded_framings.begin(); it != d.excluded_framings.end();)
     it = (it->second -= dt) <= 0 ? d.excluded_framings.erase(it) : std::next(it);
-  // An asynchronous plan for this request landed: take it up before deciding anything else.
-  for (auto it = received_.begin(); it != received_.end(); ++it)
-    if (it->drone == id && it->ticket == d.pending_ticket) {
-      d.pending_ticket = 0;
-      ++plan_stats_.adopted;
-      if (it->error != Status::Ok && !plan_error_)
-        plan_error_.emplace(it->error, "the plan for drone {index " + std::to_string(id.index) +
-                                           "} failed on a planning worker: " + it->error_message);
-      adopt(d, std::move(*it));
-      received_.erase(it);
-      break;
-    }
+  take_landed_plan(id, d);
   if (d.mode == Mode::Framing) {
     d.out.viewpoint = viewpoint(d);
     const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&
@@ -353,12 +348,33 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
   if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
       !d.needs_plan && d.pending_ticket == 0 &&
       d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until)) {
-    if (!settings_.synchronous) tag_regions(w, id, slave);
+    if (!settings_.synchronous) prepare_overlay(w, id, slave);
     if (!path_still_valid(w, d)) d.needs_plan = true;
   }
-  if (d.needs_plan && d.mode != Mode::Idle) request_plan(w, id, d, slave);
+  // Safety before framing, every step and whether or not a plan is pending: a predicted
+  // hazard at the goal (or the drone already inside radius + margin) sends it to a dodge
+  // point first; planning waits until the goal is clear again.
+  const auto env = surroundings_of(w, d);
+  guard(env, d);
+  if (d.needs_plan && !d.dodge && d.mode != Mode::Idle) request_plan(w, id, d, slave);
   d.out.plan_pending = d.pending_ticket != 0;
   follow(w, d, dt);
+  filter_command(env, d, dt);
+}
+
+void Director::take_landed_plan(Id id, Drone& d) {
+  // An asynchronous plan for this request landed: take it up before deciding anything else.
+  for (auto it = received_.begin(); it != received_.end(); ++it)
+    if (it->drone == id && it->ticket == d.pending_ticket) {
+      d.pending_ticket = 0;
+      ++plan_stats_.adopted;
+      if (it->error != Status::Ok && !plan_error_)
+        plan_error_.emplace(it->error, "the plan for drone {index " + std::to_string(id.index) +
+                                           "} failed on a planning worker: " + it->error_message);
+      adopt(d, std::move(*it));
+      received_.erase(it);
+      return;
+    }
 }
 
 void Director::submit_plan(const World& w, PlanJob job, bool slave) {
@@ -370,7 +386,8 @@ void Director::submit_plan(const World& w, PlanJob job, bool slave) {
   if (w.map && w.tags && w.scene) {
     // Without an owner the caller keeps the roadmap alive (World::map_owner): alias, no ownership.
     snap.map = w.map_owner ? w.map_owner : std::shared_ptr<const roadmap::Roadmap>(std::shared_ptr<void>(), w.map);
-    snap.regions = plan_regions(job.drone, slave);
+    snap.caller_regions = w.tags->regions().size();
+    snap.regions = overlay_regions(w, job.drone, slave);
   }
   if (workers_->submit(std::move(job), std::move(snap))) ++plan_stats_.superseded;
 }

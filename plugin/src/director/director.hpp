@@ -15,6 +15,8 @@
 #include "plan/planner.hpp"
 #include "roadmap/dynamic_tags.hpp"
 #include "roadmap/roadmap.hpp"
+#include "safety/hazards.hpp"
+#include "safety/safety_settings.hpp"
 #include "scene/scene.hpp"
 
 namespace dronecine::director {
@@ -49,9 +51,13 @@ struct DirectorSettings {
   // 0.1 m is a seventh of replan_distance and 0.1 rad well inside the 12-degree frustum margin,
   // so no decision the coordinator makes can change in between.
   double coordination_tolerance = 0.1;
-  // A fallback plan (section 6.1's regions are blocking it) drops the regions that come within
-  // two drone radii plus this much air of its start or goal (metres): the drone is already
-  // inside them or has to end next to them, and half a metre is the clearance above.
+  // Other drones' planning boxes also cover where they will be this many seconds on at their
+  // current velocity: a slave does not plan through the master's next second.
+  double drone_prediction = 1.0;
+  // A fallback plan (section 6.1's regions are blocking it) drops the director's own regions
+  // that come within two drone radii plus this much air of its start or goal (metres): the
+  // drone is already inside them or has to end next to them, and half a metre is the
+  // clearance above. The caller's regions are never dropped.
   double fallback_region_margin = 0.5;
   // A sketch starting closer than this to the drone needs no lead-in path (metres): the
   // smoother merges key points that close anyway.
@@ -67,8 +73,8 @@ struct DirectorSettings {
   // beyond the studio's size tagging would only block the roadmap.
   double frustum_far_clip = 40.0;
   // Planning off the engine thread (DESIGN.md, C ABI): false plans and smooths on worker
-  // threads while dc_step keeps flying the current curve; true plans inside step, bit for bit
-  // as before, for tests and deterministic replay.
+  // threads from a snapshot while dc_step keeps flying the current curve (the safety layer
+  // on); true plans inside step, bit for bit as before, for tests and deterministic replay.
   bool synchronous = false;
   // Worker threads for asynchronous plans: one keeps planning off the frame without taking
   // a second core from the engine; more help only when several drones replan at once.
@@ -119,6 +125,8 @@ class Director {
   // running finish first, queued ones are asked again by their drones).
   void set_settings(const DirectorSettings& s);
   ~Director();
+  const safety::SafetySettings& safety_settings() const { return safety_; }
+  void set_safety_settings(const safety::SafetySettings& s);
 
   struct PlanningStats {
     int64_t requested = 0;   // plans asked for
@@ -152,19 +160,22 @@ class Director {
  private:
   void check_view(const ViewRequest& v) const;
   void update_drone(const World& w, Id id, Drone& d, double dt, bool slave);
-  void tag_regions(const World& w, Id id, bool slave);
-  bool path_still_valid(const World& w, const Drone& d) const;
+  // The overlay the planners read: the caller's regions first (never dropped), then the
+  // director's own (other drones, the master's shot, obstacle sweeps). overlay_regions builds
+  // the list; prepare_overlay tags it on overlay_, which the director owns.
+  std::vector<roadmap::ConvexRegion> overlay_regions(const World& w, Id self, bool slave) const;
+  void prepare_overlay(const World& w, Id self, bool slave);
+  bool path_still_valid(const World& w, const Drone& d);
   // Planning, in the order a request goes through it (director_motion.cpp, plan_job.cpp).
   PlanJob plan_job(Id id, const Drone& d) const;
   void request_plan(const World& w, Id id, Drone& d, bool slave);
   void submit_plan(const World& w, PlanJob job, bool slave);
   void receive_plans();
+  void take_landed_plan(Id id, Drone& d);
   void adopt(Drone& d, PlanOutcome o);
   void start_follower(Drone& d);
   void follow(const World& w, Drone& d, double dt);
   void orient(Drone& d, const Vec3& eye);
-  // The regions a drone plans around: the other drones' boxes and, for slaves, the master's shot.
-  std::vector<roadmap::ConvexRegion> plan_regions(Id self, bool slave) const;
   // Coordination (director_coordination.cpp), in the order coordinate_slaves runs it.
   void coordinate_slaves(const World& w);
   std::optional<roadmap::ConvexRegion> master_frustum_region() const;
@@ -180,6 +191,11 @@ class Director {
   void take_framing(Drone& d, const coordinate::Candidate& cand, const Drone& master, bool changed);
   void stand_by_outside(Drone& d, const coordinate::Candidate& cand, const Drone& master, bool changed);
   void stand_by_here(Drone& d, bool changed);
+  // Safety (director_safety.cpp): what the drone must keep clear of, the predictions that
+  // move its goal out of a hazard's way, and the last-line filter on its command.
+  safety::Surroundings surroundings_of(const World& w, const Drone& self) const;
+  void guard(const safety::Surroundings& env, Drone& d);
+  void filter_command(const safety::Surroundings& env, Drone& d, double dt);
 
   common::SlotMap<Drone> drones_{"drone"};
   common::SlotMap<Target> targets_{"target"};
@@ -189,11 +205,14 @@ class Director {
   coordinate::CoordinationSettings coord_settings_;
   CoordinationStats coord_stats_;
   std::vector<double> coord_key_;  // what the last coordination was computed from
-  uint64_t plan_tickets_ = 0;      // last ticket handed to a plan request
+  safety::SafetySettings safety_;
+  roadmap::Tags overlay_;                      // the director's own tags (see prepare_overlay)
+  const roadmap::Roadmap* overlay_map_ = nullptr;
+  size_t caller_regions_ = 0;                  // the first regions of overlay_ are the caller's
+  uint64_t plan_tickets_ = 0;                  // last ticket handed to a plan request
   PlanningStats plan_stats_;
-  std::vector<PlanOutcome> received_;
+  std::vector<PlanOutcome> received_;          // asynchronous plans that landed, taken up this step
   std::optional<Error> plan_error_;
-  bool regions_tagged_ = false;  // the shared tags hold some drone's regions until the step ends  // asynchronous plans that landed, taken up this step
   // Last member, so it is destroyed first: its threads are joined before anything else goes.
   std::unique_ptr<PlanWorkers> workers_;
 };

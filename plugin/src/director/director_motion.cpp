@@ -49,7 +49,15 @@ void Director::request_plan(const World& w, Id id, Drone& d, bool slave) {
   if (settings_.synchronous) {
     ++plan_stats_.requested;
     ++plan_stats_.adopted;
-    adopt(d, run_plan(job, w, planner_));
+    PlanWorld pw;
+    pw.scene = w.scene;
+    if (w.map && w.tags && w.scene) {
+      // step tagged the overlay for this drone just before (prepare_overlay).
+      pw.map = w.map;
+      pw.overlay = &overlay_;
+      pw.caller_regions = caller_regions_;
+    }
+    adopt(d, run_plan(job, pw, planner_));
     return;
   }
   d.pending_ticket = job.ticket;
@@ -142,6 +150,7 @@ void Director::follow(const World& w, Drone& d, double dt) {
   } else {
     ref.position = d.hold;
   }
+  if (d.dodge) ref = control::Reference{*d.dodge};  // safety first: out of a hazard's way, then stop
   d.out.goal = ref.position;
   d.out.goal_velocity = ref.velocity;
   orient(d, d.state.position);

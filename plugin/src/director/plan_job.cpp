@@ -17,8 +17,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-bool have_map(const World& w) { return w.map && w.tags && w.scene; }
-plan::PlanInputs inputs(const World& w) { return plan::PlanInputs{*w.map, *w.tags, *w.scene}; }
+bool have_map(const PlanWorld& w) { return w.map && w.overlay && w.scene; }
+plan::PlanInputs inputs(const PlanWorld& w) { return plan::PlanInputs{*w.map, *w.overlay, *w.scene}; }
 
 // Portal disks of the path's interior points (endpoints are pinned: radius 0).
 std::vector<trajectory::Portal> portals_of(const roadmap::Roadmap* map, const plan::Path& path) {
@@ -46,9 +46,9 @@ void dedupe(plan::Path& path) {
   path = std::move(out);
 }
 
-plan::Path straight_line(const World& w, const Vec3& a, const Vec3& b, double radius) {
+plan::Path straight_line(const scene::Scene* scene, const Vec3& a, const Vec3& b, double radius) {
   plan::Path p;
-  const bool free = !w.scene || plan::segment_free(*w.scene, a, b, radius);
+  const bool free = !scene || plan::segment_free(*scene, a, b, radius);
   p.status = free ? plan::PlanStatus::Exact : plan::PlanStatus::NoPath;
   if (free) {
     p.points = {a, b};
@@ -72,53 +72,42 @@ plan::FramingRequest framing_request(const PlanJob& job) {
   return req;
 }
 
-// Puts the tags' regions back when the fallback plan is done, also when it throws.
-class RegionsRestorer {
- public:
-  explicit RegionsRestorer(const World& w) : w_(w), saved_(w.tags->regions()) {}
-  ~RegionsRestorer() {
-    w_.tags->set_regions(std::move(saved_));
-    w_.tags->update(*w_.map, w_.scene->obstacles());
-  }
-  const std::vector<roadmap::ConvexRegion>& saved() const { return saved_; }
-
- private:
-  const World& w_;
-  std::vector<roadmap::ConvexRegion> saved_;
-};
-
-// A drone that starts inside a region (the master's frustum, another drone's box), or whose
-// goal touches one, still has to move: plan again without exactly those regions.
-plan::Path plan_outside_own_regions(const PlanJob& job, const World& w, plan::Planner& planner,
+// A drone that starts inside one of the director's own regions (the master's frustum,
+// another drone's box, an obstacle's sweep), or whose goal touches one, still has to move:
+// plan again on a copy of the overlay without exactly those regions (the caller's no-fly
+// regions always stay; the safety filter guards the rest).
+plan::Path plan_outside_own_regions(const PlanJob& job, const PlanWorld& w, plan::Planner& planner,
                                     const plan::FramingRequest& req) {
-  const RegionsRestorer restore(w);
   const auto inside = [](const roadmap::ConvexRegion& r, const Vec3& p, double margin) {
     for (const auto& pl : r.planes)
       if (pl.normal.dot(p) > pl.offset + margin) return false;
     return true;
   };
+  const auto& regions = w.overlay->regions();
+  std::vector<roadmap::ConvexRegion> kept(regions.begin(), regions.begin() + w.caller_regions);
   const double margin = 2 * job.radius + job.fallback_region_margin;
-  std::vector<roadmap::ConvexRegion> kept;
-  for (const auto& r : restore.saved())
-    if (!inside(r, job.start, margin) && !inside(r, job.goal, margin)) kept.push_back(r);
-  w.tags->set_regions(std::move(kept));
-  w.tags->update(*w.map, w.scene->obstacles());
-  return planner.plan_framing(inputs(w), req);
+  for (size_t i = w.caller_regions; i < regions.size(); ++i)
+    if (!inside(regions[i], job.start, margin) && !inside(regions[i], job.goal, margin)) kept.push_back(regions[i]);
+  roadmap::Tags fallback = *w.overlay;
+  fallback.set_regions(std::move(kept));
+  fallback.update(*w.map, w.scene->obstacles());
+  return planner.plan_framing(plan::PlanInputs{*w.map, fallback, *w.scene}, req);
 }
 
-plan::Path framing_path(const PlanJob& job, const World& w, plan::Planner& planner, bool& fallback) {
-  if (!have_map(w)) return straight_line(w, job.start, job.goal, job.radius);
+plan::Path framing_path(const PlanJob& job, const PlanWorld& w, plan::Planner& planner, bool& fallback) {
+  if (!have_map(w)) return straight_line(w.scene, job.start, job.goal, job.radius);
   const plan::FramingRequest req = framing_request(job);
   plan::Path path = planner.plan_framing(inputs(w), req);
   const bool failed = path.status == plan::PlanStatus::NoPath || path.status == plan::PlanStatus::InvalidStart ||
                       path.status == plan::PlanStatus::InvalidGoal;
-  if (!failed || w.tags->regions().empty()) return path;
+  if (!failed || w.overlay->regions().size() <= w.caller_regions) return path;
+  // Given time to leave the dropped regions before the path is checked against them again.
   fallback = true;
   return plan_outside_own_regions(job, w, planner, req);
 }
 
 // The sketch path with a lead-in from where the drone is to where it starts (paper fig. 5).
-plan::Path with_lead_in(const PlanJob& job, const World& w, plan::Planner& planner, plan::Path sk) {
+plan::Path with_lead_in(const PlanJob& job, const PlanWorld& w, plan::Planner& planner, plan::Path sk) {
   plan::FramingRequest lead;
   lead.start = job.start;
   lead.goal = sk.points.front();
@@ -142,7 +131,7 @@ plan::Path with_lead_in(const PlanJob& job, const World& w, plan::Planner& plann
   return in_path;
 }
 
-plan::Path sketch_path(const PlanJob& job, const World& w, plan::Planner& planner) {
+plan::Path sketch_path(const PlanJob& job, const PlanWorld& w, plan::Planner& planner) {
   if (!have_map(w)) {
     plan::Path path;
     path.status = plan::PlanStatus::Exact;
@@ -160,7 +149,7 @@ plan::Path sketch_path(const PlanJob& job, const World& w, plan::Planner& planne
 
 }  // namespace
 
-PlanOutcome run_plan(const PlanJob& job, const World& w, plan::Planner& planner) {
+PlanOutcome run_plan(const PlanJob& job, const PlanWorld& w, plan::Planner& planner) {
   PlanOutcome o;
   o.drone = job.drone;
   o.ticket = job.ticket;

@@ -17,14 +17,26 @@
 namespace dronecine::director {
 
 // What a step reads besides the drones: the static scene with its obstacles, and the
-// roadmap with its tags (nullptr: no roadmap, requests then fly straight lines if free).
+// roadmap with the caller's tags (nullptr: no roadmap, requests then fly straight lines if
+// free). The caller's tags are only read: the director plans on its own overlay of them.
 struct World {
   const scene::Scene* scene = nullptr;
   const roadmap::Roadmap* map = nullptr;
-  roadmap::Tags* tags = nullptr;
+  const roadmap::Tags* tags = nullptr;
   // Owner of *map: asynchronous plans hold it so a roadmap replaced meanwhile stays alive.
   // Null: the caller keeps *map alive as long as the director.
   std::shared_ptr<const roadmap::Roadmap> map_owner;
+};
+
+// What one plan reads: the scene, the roadmap and the overlay tagged for the drone it is
+// for, whose first caller_regions regions are the caller's. Inside dc_step (synchronous) the
+// overlay is the director's own; on a worker it is the worker's, tagged from the snapshot
+// taken when the plan was asked for. map and overlay are null together: no roadmap.
+struct PlanWorld {
+  const scene::Scene* scene = nullptr;
+  const roadmap::Roadmap* map = nullptr;
+  roadmap::Tags* overlay = nullptr;  // the planners add reachability tags to it
+  size_t caller_regions = 0;
 };
 
 struct PlanJob {
@@ -65,8 +77,8 @@ struct PlanOutcome {
   std::string error_message;
 };
 
-// Plans and smooths a job on w. A fallback plan re-tags w.tags without the regions around its
-// start and goal and puts them back before it returns, also when it throws.
-PlanOutcome run_plan(const PlanJob& job, const World& w, plan::Planner& planner);
+// Plans and smooths a job on w. Writes nothing but the planner's workspaces and the overlay's
+// reachability tags; a fallback plan drops regions on a copy of the overlay.
+PlanOutcome run_plan(const PlanJob& job, const PlanWorld& w, plan::Planner& planner);
 
 }  // namespace dronecine::director

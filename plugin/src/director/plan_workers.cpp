@@ -13,7 +13,7 @@ struct WorkerState {
 };
 
 PlanOutcome plan_on_snapshot(WorkerState& ws, const PlanJob& job, const PlanSnapshot& snap) {
-  World w;
+  PlanWorld w;
   w.scene = snap.scene.get();
   if (snap.map && snap.scene) {
     if (ws.tagged_map != snap.map) {
@@ -25,7 +25,8 @@ PlanOutcome plan_on_snapshot(WorkerState& ws, const PlanJob& job, const PlanSnap
     ws.tags.set_regions(snap.regions);
     ws.tags.update(*snap.map, snap.scene->obstacles());
     w.map = snap.map.get();
-    w.tags = &ws.tags;
+    w.overlay = &ws.tags;
+    w.caller_regions = snap.caller_regions;
   }
   return run_plan(job, w, ws.planner);
 }

@@ -1,9 +1,11 @@
 #pragma once
 // The director's planning threads (DESIGN.md: dc_step never waits for planning). A job runs
-// on a snapshot: the scene copied (static parts shared, they are immutable; obstacles
-// copied), the roadmap kept alive by a shared pointer, the drone's regions by value, and
-// the worker's own tags and planner workspaces. So nothing a worker reads is written by
-// the engine thread while it plans.
+// on a snapshot taken when it was asked for: the scene copied (static parts shared, they are
+// immutable; obstacles copied), the roadmap kept alive by a shared pointer, and the regions of
+// the director's overlay for that drone by value (the caller's, the other drones', the
+// master's shot, the obstacles' sweeps), which the worker tags on its own Tags with its own
+// planner workspaces. So nothing a worker reads is written by the engine thread while it
+// plans, and nothing it writes is read there until the result is handed over.
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -18,7 +20,8 @@ namespace dronecine::director {
 struct PlanSnapshot {
   std::shared_ptr<const scene::Scene> scene;     // null: no scene
   std::shared_ptr<const roadmap::Roadmap> map;   // null: no roadmap
-  std::vector<roadmap::ConvexRegion> regions;    // what the drone plans around
+  std::vector<roadmap::ConvexRegion> regions;    // the overlay's regions: what the drone plans around
+  size_t caller_regions = 0;                     // the first ones are the caller's (never dropped)
 };
 
 class PlanWorkers {

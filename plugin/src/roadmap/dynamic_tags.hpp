@@ -62,6 +62,7 @@ class Tags {
     return !sphere_blocked_[e.sphere] ||
            segment_clear(obstacles, map.portals()[from].centre, map.portals()[e.to].centre, map.params().drone_radius);
   }
+  size_t flags_size() const { return flags_.size(); }
   int32_t blocked_nodes() const { return count(kBlocked); }
   int32_t unreachable_nodes() const { return count(kUnreachable); }
   int32_t blocked_spheres() const;
@@ -80,6 +81,9 @@ class Tags {
 // Distance-bound tests shared with the planners' path checks.
 bool sphere_touches_region(const ConvexRegion& r, const Vec3& c, double radius);
 bool segment_touches_region(const ConvexRegion& r, const Vec3& a, const Vec3& b, double radius);
+// False only if the box [lo, hi] (sides may be infinite) lies farther than pad outside one of
+// the region's planes: then no sphere of radius <= pad centred in it touches the region.
+bool box_may_touch_region(const ConvexRegion& r, const Vec3& lo, const Vec3& hi, double pad);
 // Sphere tracing on the obstacles' exact signed distance: false as soon as the clearance of a
 // drone of radius r would drop below kSegmentTolerance.
 bool segment_clear_of_obstacles(const scene::ObstacleSet& obstacles, const Vec3& a, const Vec3& b, double r);

@@ -8,16 +8,33 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "common/error.hpp"
+#include "scene/reach.hpp"
 #include "common/hash.hpp"
 
 namespace dronecine::scene {
 
 Vec3 import_point(const Vec3& p, const MeshImport& import) {
-  Vec3 q = import.up == UpAxis::Y ? Vec3(p.x(), -p.z(), p.y()) : p;
+  Vec3 q = p;
+  if (import.up == UpAxis::Y) q = Vec3(p.x(), -p.z(), p.y());
+  if (import.up == UpAxis::YLeft) q = Vec3(p.x(), p.z(), p.y());
   return q * import.scale;
 }
+
+namespace {
+
+Vec3 within_reach(const Vec3& q, const char* where, size_t index) {
+  if (!(q.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+    fail(Status::BadScene, where, " vertex ", index, " at (", q.x(), ", ", q.y(), ", ", q.z(),
+         ") is farther than ", kMaxCoordinate, " m from the origin (after scale)");
+  return q;
+}
+
+}  // namespace
+
+bool import_mirrors(const MeshImport& import) { return import.up == UpAxis::YLeft; }
 
 geometry::Aabb TriangleMesh::bounds() const {
   geometry::Aabb b;
@@ -37,8 +54,9 @@ namespace {
 void check_import(const MeshImport& import) {
   if (!(std::isfinite(import.scale) && import.scale > 0))
     fail(Status::InvalidArgument, "scene scale must be a finite number > 0, got ", import.scale);
-  if (import.up != UpAxis::Z && import.up != UpAxis::Y)
-    fail(Status::InvalidArgument, "up_axis must be DC_UP_Z (0) or DC_UP_Y (1), got ", static_cast<int>(import.up));
+  if (import.up != UpAxis::Z && import.up != UpAxis::Y && import.up != UpAxis::YLeft)
+    fail(Status::InvalidArgument, "up_axis must be DC_UP_Z (0), DC_UP_Y (1) or DC_UP_Y_LEFT (2), got ",
+         static_cast<int>(import.up));
 }
 
 // Drops zero-area triangles; rejects a mesh left with none.
@@ -76,7 +94,7 @@ TriangleMesh mesh_from_arrays(const double* xyz, int32_t vertex_count, const int
   for (int32_t i = 0; i < vertex_count; ++i) {
     Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     if (!geometry::finite(p)) fail(Status::BadScene, "vertex ", i, " is not finite (NaN or infinity)");
-    mesh.vertices.push_back(import_point(p, import));
+    mesh.vertices.push_back(within_reach(import_point(p, import), "mesh", static_cast<size_t>(i)));
   }
   mesh.triangles.reserve(triangle_count);
   for (int32_t t = 0; t < triangle_count; ++t) {
@@ -84,6 +102,7 @@ TriangleMesh mesh_from_arrays(const double* xyz, int32_t vertex_count, const int
     for (int32_t k : tri)
       if (k < 0 || k >= vertex_count)
         fail(Status::BadScene, "triangle ", t, " uses vertex index ", k, ", outside [0, ", vertex_count, ")");
+    if (import_mirrors(import)) std::swap(tri[1], tri[2]);
     mesh.triangles.push_back(tri);
   }
   finish(mesh, "the mesh given as arrays");
@@ -113,14 +132,16 @@ TriangleMesh load_mesh_file(const std::string& path, const MeshImport& import) {
       Vec3 p(am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z);
       if (!geometry::finite(p))
         fail(Status::BadScene, "scene file '", path, "': mesh ", m, " vertex ", v, " is not finite");
-      mesh.vertices.push_back(import_point(p, import));
+      mesh.vertices.push_back(within_reach(import_point(p, import), "scene file", v));
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
       if (face.mNumIndices != 3) continue;
-      mesh.triangles.push_back({base + static_cast<int32_t>(face.mIndices[0]),
-                                base + static_cast<int32_t>(face.mIndices[1]),
-                                base + static_cast<int32_t>(face.mIndices[2])});
+      std::array<int32_t, 3> tri{base + static_cast<int32_t>(face.mIndices[0]),
+                                 base + static_cast<int32_t>(face.mIndices[1]),
+                                 base + static_cast<int32_t>(face.mIndices[2])};
+      if (import_mirrors(import)) std::swap(tri[1], tri[2]);
+      mesh.triangles.push_back(tri);
     }
   }
   finish(mesh, "scene file '" + path + "'");
