@@ -30,6 +30,15 @@ foreach(dir ${DC_TEST_DIRS})
   set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
 
+# The director's C ABI suites (DirectorApi, DirectorAsync, RoadmapOffThread) run as their own entry, labelled
+# async, so a ThreadSanitizer build can select them: ctest -L async (docs/director.md).
+if(TARGET test_api)
+  set(DC_DIRECTOR_SUITES "*DirectorApi*:DirectorAsync*:RoadmapOffThread*")
+  set_tests_properties(api PROPERTIES ENVIRONMENT "GTEST_FILTER=-${DC_DIRECTOR_SUITES}")
+  add_test(NAME api_director COMMAND test_api --gtest_brief=1 --gtest_filter=${DC_DIRECTOR_SUITES})
+  set_tests_properties(api_director PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR} LABELS async TIMEOUT 600)
+endif()
+
 # The interop suite's client, node-ar-drone, from the npm registry into the build folder.
 # Without node or the registry it is left out and the suite skips with the reason.
 if(TARGET test_interop)
