@@ -59,5 +59,66 @@ namespace DroneCine.Smoke
                 Assert.True(e.Message.Contains("planner_threads"), "names the field: " + e.Message);
             }
         }
+
+        // docs/director.md, "Roadmap builds off the engine thread": a second Context on a worker
+        // thread builds into a cache while the engine's Context keeps stepping; the take-up is a load.
+        [Smoke] public static void RoadmapBuildsOnASecondContextWhileTheEngineSteps()
+        {
+            string cache = Path.Combine(Path.GetTempPath(), "dronecine_cs_off_thread_" + Process.GetCurrentProcess().Id + ".dcrm");
+            File.Delete(cache);
+            var s = SceneSettings.Default();
+            s.HasFloor = 1;
+            s.FloorZ = 0;
+            string scene = Path.Combine(Program.Samples, "scenes/studio.obj");
+            using (var engine = new Context())
+            {
+                engine.LoadScene(scene, s);
+                var start = new DroneState();
+                start.Position = new Vec3(7, 1.2, 1.4);
+                var drone = engine.AddDrone(start);
+                var a = engine.AddTarget(new Vec3(6, 7, 1.6), 0);
+                var b = engine.AddTarget(new Vec3(8, 7, 1.6), 0);
+                engine.RequestFraming(drone, ViewRequest.Of(a, b));
+                var tracked = new[] { new TrackedDrone(drone, start, 0) };
+                int engineSteps = 0, seen = -1;
+                Exception failed = null;
+                var worker = new Thread(() =>
+                {
+                    try
+                    {
+                        using (var w = new Context())
+                        {
+                            w.LoadScene(scene, s);
+                            // Held at its first progress call until the engine stepped 10 more times.
+                            w.BuildRoadmap(RoadmapSettings.Default(), cache, (fraction, phase) =>
+                            {
+                                if (seen >= 0) return false;
+                                int entered = Volatile.Read(ref engineSteps);
+                                var clock = Stopwatch.StartNew();
+                                while (Volatile.Read(ref engineSteps) < entered + 10 && clock.Elapsed.TotalSeconds < 20) Thread.Sleep(1);
+                                Volatile.Write(ref seen, Volatile.Read(ref engineSteps) - entered);
+                                return false;
+                            });
+                        }
+                    }
+                    catch (Exception e) { failed = e; }
+                });
+                worker.Start();
+                while (worker.IsAlive)
+                {
+                    engine.Step(1.0 / 30, tracked);
+                    Interlocked.Increment(ref engineSteps);
+                    Thread.Sleep(1);
+                }
+                worker.Join();
+                if (failed != null) throw failed;
+                Assert.True(seen >= 10, "the engine stepped while the other context built: " + seen);
+                engine.BuildRoadmap(RoadmapSettings.Default(), cache);
+                Assert.True(engine.RoadmapStats.CacheOutcome == CacheOutcome.Loaded, "the take-up is a cache load");
+                Assert.True(engine.RoadmapStats.NodeCount > 0, "a roadmap with nodes");
+                engine.Step(1.0 / 30, tracked);
+            }
+            File.Delete(cache);
+        }
     }
 }

@@ -452,6 +452,9 @@ void BM_DirectorStep(benchmark::State& st) {
   director::Director dir;
   director::DirectorSettings ds;
   ds.synchronous = !async;
+  // range(2) = 1: asynchronous paths re-checked every step (path_check_interval 0), to
+  // compare with the default interval.
+  if (st.range(2) != 0) ds.path_check_interval = 0;
   dir.set_settings(ds);
   dir.set_framing_library(w.library);
   const auto t = actors();
@@ -563,7 +566,8 @@ void BM_DirectorStep(benchmark::State& st) {
   st.counters["warmup_plan_ms"] = warm_plan_ms;
   st.counters["plans_superseded"] = static_cast<double>(dir.planning_stats().superseded);
   st.SetLabel(std::string(walking ? "actors walking 0.6 m/s" : "actors standing") +
-              (async ? ", async planning at 30 Hz" : ", synchronous planning"));
+              (async ? ", async planning at 30 Hz" : ", synchronous planning") +
+              (st.range(2) ? ", path checked every step" : ""));
 }
 
 }  // namespace
@@ -577,7 +581,7 @@ BENCHMARK(BM_RepairMovedFrame)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMovedSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMasterViewFrame)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMasterViewSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DirectorStep)->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DirectorStep)->Args({0, 0, 0})->Args({1, 0, 0})->Unit(benchmark::kMillisecond);
 // 20 s of 30 Hz frames each: enough frames for a p99 (6 above it) in a short run.
-BENCHMARK(BM_DirectorStep)->Args({0, 1})->Args({1, 1})->Iterations(600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DirectorStep)->Args({0, 1, 0})->Args({1, 1, 0})->Args({1, 1, 1})->Iterations(600)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -275,7 +275,10 @@ DC_API dc_roadmap_settings dc_default_roadmap_settings(void);
  * no cache) when that file was written for the same scene hash and settings. A stale or
  * corrupt cache is rebuilt and overwritten (dc_roadmap_cache_message says why). progress may
  * be NULL; returning non-zero from it stops the build with DC_ERROR_CANCELLED, and the
- * previous roadmap (if any) stays. */
+ * previous roadmap (if any) stays. It runs on the calling thread. Off the engine thread: a
+ * second context (same scene) builds on a worker thread into cache_path while the engine's
+ * context keeps calling dc_step on its previous roadmap; then this call on the engine's
+ * context with the same settings and cache_path is a load (docs/director.md). */
 DC_API dc_status dc_roadmap_build(dc_context* ctx, const dc_roadmap_settings* settings, const char* cache_path,
                                   dc_progress_fn progress, void* user);
 

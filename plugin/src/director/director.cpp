@@ -81,6 +81,7 @@ void validate(const DirectorSettings& s) {
   non_negative(s.fallback_grace, "fallback_grace", "seconds");
   non_negative(s.coordination_tolerance, "coordination_tolerance", "(metres and radians)");
   non_negative(s.drone_prediction, "drone_prediction", "seconds");
+  non_negative(s.path_check_interval, "path_check_interval", "seconds");
   non_negative(s.fallback_region_margin, "fallback_region_margin", "metres");
   non_negative(s.lead_in_min_distance, "lead_in_min_distance", "metres");
   if (!(s.max_screen_x > 0 && s.max_screen_x <= 1))
@@ -345,10 +346,13 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
     if (goal_moved) d.needs_plan = true;
   }
   // A path about to be replaced by a pending plan is not worth re-checking.
+  d.since_check += dt;
+  const bool check_due = settings_.synchronous || d.since_check >= settings_.path_check_interval;
   if ((d.mode == Mode::Framing || d.mode == Mode::Sketch) && w.map && w.tags && w.scene && !d.path.points.empty() &&
       !d.needs_plan && d.pending_ticket == 0 &&
-      d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until)) {
+      d.since_plan >= std::max(settings_.min_replan_interval, d.skip_check_until) && check_due) {
     if (!settings_.synchronous) prepare_overlay(w, id, slave);
+    d.since_check = 0;
     if (!path_still_valid(w, d)) d.needs_plan = true;
   }
   // Safety before framing, every step and whether or not a plan is pending: a predicted

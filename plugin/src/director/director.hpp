@@ -76,6 +76,13 @@ struct DirectorSettings {
   // threads from a snapshot while dc_step keeps flying the current curve (the safety layer
   // on); true plans inside step, bit for bit as before, for tests and deterministic replay.
   bool synchronous = false;
+  // Asynchronous mode re-checks a drone's path against its overlay at most this often
+  // (seconds). Each check re-tags the roadmap with the drone's regions, the largest
+  // per-frame cost left on the engine thread once planning left it; in between, the safety
+  // layer (escape, dodge, filter) guards the drone as in every step. 0.1 s is 3 frames at
+  // 30 Hz, and a replan takes longer than that to land anyway. Synchronous mode checks every
+  // step, as before.
+  double path_check_interval = 0.1;
   // Worker threads for asynchronous plans: one keeps planning off the frame without taking
   // a second core from the engine; more help only when several drones replan at once.
   int planner_threads = 1;

@@ -106,6 +106,7 @@ struct Drone {
   std::unique_ptr<trajectory::TimeFreeFollower> follower;
   Vec3 planned_viewpoint = Vec3::Zero();
   double since_plan = 1e9;  // seconds since the last plan
+  double since_check = 1e9;  // seconds since its path was last checked (asynchronous mode)
   double skip_check_until = 0;  // seconds after a plan during which its validity is not re-checked
   bool needs_plan = false;
   uint64_t pending_ticket = 0;  // the asynchronous plan this drone waits for (0: none)
