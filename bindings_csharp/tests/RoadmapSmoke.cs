@@ -34,7 +34,7 @@ namespace DroneCine.Smoke
                 Assert.True(st.SphereCount > 10 && st.NodeCount > 10, "roadmap counts");
                 var settings = Quick();
                 settings.Seed = 9;
-                Assert.Throws(Status.Cancelled, () => ctx.BuildRoadmap(settings, null, (f, phase) => phase == "visibility"), "cancel");
+                Assert.Throws(Status.Cancelled, () => ctx.BuildRoadmap(settings, null, (f, phase) => phase == "graph"), "cancel");
                 Assert.True(ctx.RoadmapStats.NodeCount == st.NodeCount, "previous roadmap kept");
                 Assert.True(ctx.RoadmapNodes().Length == st.NodeCount, "nodes copied");
                 Assert.True(ctx.RoadmapSpheres().Length == st.SphereCount, "spheres copied");

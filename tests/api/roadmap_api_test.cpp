@@ -30,7 +30,7 @@ int32_t count_calls(double, const char*, void* user) {
   ++*static_cast<int*>(user);
   return 0;
 }
-int32_t cancel_at_visibility(double, const char* phase, void*) { return std::string(phase) == "visibility" ? 1 : 0; }
+int32_t cancel_at_graph(double, const char* phase, void*) { return std::string(phase) == "graph" ? 1 : 0; }
 
 
 }  // namespace
@@ -77,7 +77,7 @@ TEST(RoadmapApi, BuildReportsProgressAndCancelKeepsThePreviousRoadmap) {
   EXPECT_GT(before.sphere_count, 10);
   EXPECT_GT(before.node_count, before.sphere_count / 2);
   s.seed = 77;
-  EXPECT_EQ(dc_roadmap_build(ctx.c, &s, nullptr, cancel_at_visibility, nullptr), DC_ERROR_CANCELLED);
+  EXPECT_EQ(dc_roadmap_build(ctx.c, &s, nullptr, cancel_at_graph, nullptr), DC_ERROR_CANCELLED);
   EXPECT_NE(std::string(dc_last_error(ctx.c)).find("cancelled"), std::string::npos);
   const auto after = stats(ctx.c);
   EXPECT_EQ(after.sphere_count, before.sphere_count);

@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -214,9 +215,32 @@ void BM_Sketch(benchmark::State& st) {
   latency.report(st);
 }
 
+// Build time per sphere should stay flat across the scenes (visibility is traced later, by
+// row): wall ms per sphere, and the first framing plan's extra cost of tracing its two rows.
 void BM_RoadmapBuild(benchmark::State& st) {
   World& w = world(static_cast<int>(st.range(0)));
-  for (auto _ : st) benchmark::DoNotOptimize(roadmap::build_roadmap(*w.scene, roadmap::BuildParams{}).node_count());
+  double wall = 0, spheres = 0;
+  for (auto _ : st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const roadmap::Roadmap map = roadmap::build_roadmap(*w.scene, roadmap::BuildParams{});
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    spheres += static_cast<double>(map.spheres().size());
+    benchmark::DoNotOptimize(map.node_count());
+  }
+  st.counters["spheres"] = static_cast<double>(w.map.spheres().size());
+  st.counters["wall_ms_per_sphere"] = spheres > 0 ? 1e3 * wall / spheres : 0;
+  // One visibility row on a fresh roadmap, the cost a plan pays the first time a target
+  // stands in a sphere (median of 16 spheres spread over the scene).
+  const roadmap::Roadmap fresh = roadmap::build_roadmap(*w.scene, roadmap::BuildParams{});
+  const auto n = static_cast<int32_t>(fresh.spheres().size());
+  std::vector<double> row_ms;
+  for (int k = 0; k < 16; ++k) {
+    const double t0 = thread_cpu_seconds();
+    benchmark::DoNotOptimize(fresh.visibility_row(static_cast<int32_t>(static_cast<int64_t>(k) * n / 16)));
+    row_ms.push_back(1e3 * (thread_cpu_seconds() - t0));
+  }
+  std::sort(row_ms.begin(), row_ms.end());
+  st.counters["row_ms"] = row_ms[row_ms.size() / 2];
   st.SetLabel(kScenes[st.range(0)]);
 }
 

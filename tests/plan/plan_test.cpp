@@ -256,6 +256,34 @@ TEST(Framing, TauCacheAcrossPlansGivesTheFreshPlannersResults) {
   EXPECT_GE(found, 16);
 }
 
+// Visibility rows are traced on demand; plans must be those of the full matrix the roadmap
+// used to carry (the reference roadmap is given that matrix, traced one ray at a time).
+TEST(Framing, OnDemandVisibilityGivesTheFullMatrixPlans) {
+  auto& w = studio();
+  const roadmap::Roadmap fresh = roadmap::build_roadmap(*w.scene, w.map.params());
+  const roadmap::Roadmap reference(w.map.params(), w.scene->content_hash(), w.scene->bounds(), fresh.spheres(),
+                                   roadmap::sphere_visibility_matrix(*w.scene->static_rays(), fresh.spheres(),
+                                                                     fresh.params()));
+  roadmap::Tags tags_a(fresh), tags_b(reference);
+  std::mt19937_64 rng(41);
+  Planner pa, pb;
+  int found = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    auto r = request(free_point(w, rng), free_point(w, rng), trial % 3 == 2 ? Metric::Euclidean : Metric::Tau);
+    r.target_a = free_point(w, rng);  // targets all over the scene: many different rows
+    r.target_b = r.target_a + Vec3(2, 0, 0);
+    const Path a = pa.plan_framing({fresh, tags_a, *w.scene}, r);
+    const Path b = pb.plan_framing({reference, tags_b, *w.scene}, r);
+    ASSERT_EQ(a.status, b.status) << "trial " << trial;
+    EXPECT_EQ(a.nodes, b.nodes) << "trial " << trial;
+    EXPECT_EQ(a.cost, b.cost) << "trial " << trial;
+    found += a.found() ? 1 : 0;
+  }
+  EXPECT_GE(found, 16);
+  EXPECT_GT(fresh.visibility_rows_ready(), 0);
+  EXPECT_LT(fresh.visibility_rows_ready(), static_cast<int32_t>(fresh.spheres().size()));
+}
+
 TEST(Framing, BadRequestsAreRefusedByName) {
   auto& w = studio();
   auto r = request(Vec3(1, 1, 1), Vec3(2, 2, 2), Metric::Tau);

@@ -1,11 +1,13 @@
 // Roadmap build: clearance, coverage, portals, determinism, visibility, cache, cancellation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <thread>
 #include <unistd.h>
 
 #include "sample_scene.hpp"
@@ -173,6 +175,62 @@ TEST_F(Studio, VisibilityIsSymmetricAndAgreesWithIndependentRays) {
   for (int32_t i = 0; i < n; ++i) EXPECT_EQ(map_->visibility(i, i), 1.0);
 }
 
+// The rows traced on demand (16-ray Embree packets, segments in the matrix's order) must be
+// byte for byte the full matrix traced the original way, one ray at a time, for every row.
+TEST_F(Studio, OnDemandRowsEqualTheFullMatrixEveryRow) {
+  const auto& spheres = map_->spheres();
+  const auto n = static_cast<int32_t>(spheres.size());
+  const auto full = sphere_visibility_matrix(*scene_->static_rays(), spheres, map_->params());
+  const Roadmap fresh = build_roadmap(*scene_, fast_params());
+  ASSERT_EQ(fresh.visibility_rows_ready(), 0) << "a build traces no rows";
+  // Single pairs before any row exists take the pair path; they must agree too.
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 200; ++k) {
+    const auto a = static_cast<int32_t>(rng() % n), b = static_cast<int32_t>(rng() % n);
+    ASSERT_EQ(fresh.visibility(a, b), full[static_cast<size_t>(a) * n + b] / 255.0) << a << " " << b;
+  }
+  ASSERT_EQ(fresh.visibility_rows_ready(), 0);
+  int differing_rows = 0;
+  for (int32_t a = 0; a < n; ++a)
+    differing_rows += std::equal(fresh.visibility_row(a), fresh.visibility_row(a) + n, full.data() + static_cast<size_t>(a) * n) ? 0 : 1;
+  EXPECT_EQ(differing_rows, 0) << "of " << n;
+  EXPECT_EQ(fresh.visibility_rows_ready(), n);
+}
+
+// With a visibility range, the pairs beyond it are occluded (0) in rows as in the matrix.
+TEST_F(Studio, OnDemandRowsHonourTheVisibilityRange) {
+  auto p = fast_params();
+  p.visibility_range = 3.0;
+  const Roadmap map = build_roadmap(*scene_, p);
+  const auto n = static_cast<int32_t>(map.spheres().size());
+  const auto full = sphere_visibility_matrix(*scene_->static_rays(), map.spheres(), p);
+  EXPECT_EQ(map.visibility_matrix(), full);
+  EXPECT_GT(std::count(full.begin(), full.end(), 0), n) << "the range should cut some pairs";
+}
+
+// Plans may run on worker threads: rows traced concurrently by several threads, with copies
+// of the roadmap, are one shared set of identical bytes.
+TEST_F(Studio, RowsTracedFromSeveralThreadsAreSharedAndIdentical) {
+  const Roadmap fresh = build_roadmap(*scene_, fast_params());
+  const Roadmap copy = fresh;  // copies share the rows
+  const auto n = static_cast<int32_t>(fresh.spheres().size());
+  std::vector<std::vector<const uint8_t*>> seen(4, std::vector<const uint8_t*>(n));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t)
+    pool.emplace_back([&, t] {
+      const Roadmap& m = t % 2 ? copy : fresh;
+      for (int32_t k = 0; k < n; ++k) {
+        const int32_t a = (t % 2 ? n - 1 - k : k);
+        seen[t][a] = m.visibility_row(a);
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (int t = 1; t < 4; ++t)
+    for (int32_t a = 0; a < n; ++a) ASSERT_EQ(seen[t][a], seen[0][a]) << "row " << a << " published twice";
+  EXPECT_EQ(fresh.visibility_rows_ready(), n);
+  EXPECT_EQ(copy.visibility_matrix(), sphere_visibility_matrix(*scene_->static_rays(), fresh.spheres(), fresh.params()));
+}
+
 class Determinism : public ::testing::TestWithParam<uint64_t> {};
 
 TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
@@ -213,7 +271,7 @@ TEST(RoadmapParams, BadValuesAreRefusedByName) {
 
 TEST(RoadmapBuild, CancellationReturnsPromptlyWithCancelled) {
   auto sc = load_sample_scene("bench_high_30x30x5.obj");
-  for (const char* stop_in : {"spheres", "visibility"}) {
+  for (const char* stop_in : {"spheres", "graph"}) {
     int calls = 0;
     auto t0 = std::chrono::steady_clock::now();
     double cancel_at = -1;
@@ -290,7 +348,7 @@ TEST_F(Cache, CorruptedByteIsRejectedAndRebuilt) {
     f.seekp(at);
     f.put(static_cast<char>(c ^ 0x5a));
     f.close();
-    EXPECT_THROW(load_roadmap(path_, scene_->content_hash(), fast_params(), scene_->bounds()), Error) << "byte " << at;
+    EXPECT_THROW(load_roadmap(path_, scene_->content_hash(), fast_params(), scene_->bounds(), scene_->static_rays()), Error) << "byte " << at;
     auto rebuilt = load_or_build(*scene_, fast_params(), path_, {});
     EXPECT_EQ(rebuilt.outcome, CacheOutcome::RejectedAndRebuilt);
     EXPECT_FALSE(rebuilt.message.empty());
@@ -299,11 +357,11 @@ TEST_F(Cache, CorruptedByteIsRejectedAndRebuilt) {
 
 TEST_F(Cache, TruncatedStaleAndOtherParamsAreRejected) {
   save_roadmap(build_roadmap(*scene_, fast_params()), path_);
-  EXPECT_THROW(load_roadmap(path_, scene_->content_hash() ^ 1, fast_params(), scene_->bounds()), Error);
-  EXPECT_THROW(load_roadmap(path_, scene_->content_hash(), fast_params(2), scene_->bounds()), Error);
+  EXPECT_THROW(load_roadmap(path_, scene_->content_hash() ^ 1, fast_params(), scene_->bounds(), scene_->static_rays()), Error);
+  EXPECT_THROW(load_roadmap(path_, scene_->content_hash(), fast_params(2), scene_->bounds(), scene_->static_rays()), Error);
   std::filesystem::resize_file(path_, std::filesystem::file_size(path_) - 3);
   try {
-    load_roadmap(path_, scene_->content_hash(), fast_params(), scene_->bounds());
+    load_roadmap(path_, scene_->content_hash(), fast_params(), scene_->bounds(), scene_->static_rays());
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.status(), Status::BadFormat);

@@ -291,7 +291,7 @@ typedef struct dc_roadmap_stats {
   int32_t node_count;          /* portals */
   int32_t edge_count;          /* undirected */
   double mean_sphere_radius;   /* metres */
-  double mean_visibility;      /* mean sphere-pair visibility fraction in [0,1] */
+  double mean_visibility;      /* mean sphere-pair visibility in [0,1], over up to 64 evenly spaced rows */
   double build_seconds;        /* wall time of the last build or load */
   int32_t cache_outcome;       /* dc_cache_outcome of the last build */
   int32_t blocked_nodes;       /* nodes touched by obstacles or regions at the last update */
@@ -858,7 +858,8 @@ DC_API dc_status dc_roadmap_get_nodes(dc_context* ctx, dc_portal* out, int32_t c
 DC_API dc_status dc_roadmap_get_edges(dc_context* ctx, dc_roadmap_edge* out, int32_t capacity, int32_t* count);
 /* Node flags at the last update: bit 0 blocked (obstacle or region), bit 1 unreachable. */
 DC_API dc_status dc_roadmap_get_node_flags(dc_context* ctx, int32_t* out, int32_t capacity, int32_t* count);
-/* Fraction in [0,1] of unobstructed rays between two spheres (static geometry only). */
+/* Fraction in [0,1] of unobstructed rays between two spheres (static geometry only); traced
+   on first use (visibility is computed on demand, by row, and cached with the roadmap). */
 DC_API dc_status dc_roadmap_sphere_visibility(dc_context* ctx, int32_t sphere_a, int32_t sphere_b, double* out);
 
 typedef enum dc_plan_metric {

@@ -99,6 +99,22 @@ void clear_result(dc_plan_result* out) {
   out->status = DC_PLAN_NO_PATH;
 }
 
+// Rows are traced on demand, so the mean over every pair (O(n^2) rays) is estimated from up
+// to kMeanRows evenly spaced rows (all rows, so exact, on roadmaps that small). The rows are
+// kept: later plans around those spheres find them ready.
+constexpr size_t kMeanRows = 64;
+double mean_visibility(const roadmap::Roadmap& map) {
+  const size_t n = map.spheres().size();
+  if (n == 0) return 0;
+  const size_t rows = std::min(n, kMeanRows);
+  double v = 0;
+  for (size_t k = 0; k < rows; ++k) {
+    const uint8_t* row = map.visibility_row(static_cast<int32_t>(k * n / rows));
+    for (size_t j = 0; j < n; ++j) v += row[j] / 255.0;
+  }
+  return v / static_cast<double>(rows * n);
+}
+
 }  // namespace
 
 extern "C" {
@@ -154,11 +170,10 @@ DC_API dc_status dc_roadmap_get_stats(dc_context* ctx, dc_roadmap_stats* out) {
     out->sphere_count = static_cast<int32_t>(map.spheres().size());
     out->node_count = map.node_count();
     out->edge_count = static_cast<int32_t>(std::min<int64_t>(map.edge_count(), INT32_MAX));
-    double r = 0, v = 0;
+    double r = 0;
     for (const auto& s : map.spheres()) r += s.radius;
-    for (uint8_t b : map.visibility_matrix()) v += b / 255.0;
     out->mean_sphere_radius = r / std::max<size_t>(1, map.spheres().size());
-    out->mean_visibility = v / std::max<size_t>(1, map.visibility_matrix().size());
+    out->mean_visibility = mean_visibility(map);
     out->build_seconds = ctx->roadmap.build_seconds;
     out->cache_outcome = static_cast<int32_t>(ctx->roadmap.cache_outcome);
     out->blocked_nodes = in.tags.blocked_nodes();

@@ -21,15 +21,32 @@ uint64_t next_instance() {
 }  // namespace
 
 Roadmap::Roadmap(const BuildParams& params, uint64_t scene_hash, const geometry::Aabb& bounds,
+                 std::vector<Sphere> spheres, std::shared_ptr<const scene::RayScene> rays)
+    : params_(params), instance_(next_instance()), scene_hash_(scene_hash), bounds_(bounds), spheres_(std::move(spheres)),
+      grid_(bounds, grid_cell(params)) {
+  visibility_ = std::make_shared<const VisibilityRows>(std::move(rays), spheres_, params_);
+  derive_graph();
+}
+
+Roadmap::Roadmap(const BuildParams& params, uint64_t scene_hash, const geometry::Aabb& bounds,
                  std::vector<Sphere> spheres, std::vector<uint8_t> visibility)
     : params_(params), instance_(next_instance()), scene_hash_(scene_hash), bounds_(bounds), spheres_(std::move(spheres)),
-      visibility_(std::move(visibility)), grid_(bounds, grid_cell(params)) {
-  if (visibility_.size() != spheres_.size() * spheres_.size())
-    fail(Status::Internal, "roadmap: visibility matrix has ", visibility_.size(), " entries for ", spheres_.size(),
-         " spheres");
+      grid_(bounds, grid_cell(params)) {
+  visibility_ = std::make_shared<const VisibilityRows>(spheres_, std::move(visibility));
+  derive_graph();
+}
+
+void Roadmap::derive_graph() {
   for (size_t i = 0; i < spheres_.size(); ++i) grid_.insert(static_cast<int32_t>(i), spheres_[i]);
   derive_portals();
   derive_edges();
+}
+
+std::vector<uint8_t> Roadmap::visibility_matrix() const {
+  const size_t n = spheres_.size();
+  std::vector<uint8_t> out(n * n);
+  for (size_t a = 0; a < n; ++a) std::copy_n(visibility_row(static_cast<int32_t>(a)), n, out.data() + a * n);
+  return out;
 }
 
 void Roadmap::derive_portals() {
@@ -115,18 +132,15 @@ int32_t Roadmap::nearest_sphere(const Vec3& p) const {
 
 Roadmap build_roadmap(const scene::Scene& scene, const BuildParams& params, const ProgressFn& progress) {
   check_params(params);
-  // Each stage reports its own [0,1]; the caller sees sampling as the first 40%.
-  auto stage = [&](double lo, double hi) -> ProgressFn {
-    if (!progress) return {};
-    return [&progress, lo, hi](double f, const char* phase) { return progress(lo + (hi - lo) * f, phase); };
-  };
-  auto spheres = sample_spheres(scene, params, stage(0.0, 0.4));
+  auto spheres = sample_spheres(scene, params, progress);
   if (spheres.empty())
     fail(Status::BadScene, "roadmap: no free space for a drone of radius ", params.drone_radius,
          " m was found (every sample had clearance below drone_radius + min_sphere_radius = ",
          params.drone_radius + params.min_sphere_radius, " m)");
-  auto vis = sphere_visibility(scene, spheres, params, stage(0.4, 1.0));
-  return Roadmap(params, scene.content_hash(), scene.bounds(), std::move(spheres), std::move(vis));
+  Roadmap map(params, scene.content_hash(), scene.bounds(), std::move(spheres), scene.static_rays());
+  if (progress && progress(1.0, "graph"))
+    fail(Status::Cancelled, "roadmap build cancelled by the progress callback after deriving the graph");
+  return map;
 }
 
 }  // namespace dronecine::roadmap

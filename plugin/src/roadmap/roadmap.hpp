@@ -6,11 +6,13 @@
 // and the straight segment of an edge lies inside that (convex) sphere.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "geometry/types.hpp"
 #include "roadmap/sphere_grid.hpp"
+#include "roadmap/visibility.hpp"
 
 namespace dronecine::scene {
 class Scene;
@@ -67,7 +69,11 @@ using ProgressFn = std::function<bool(double fraction, const char* phase)>;
 class Roadmap {
  public:
   Roadmap() = default;
-  // Takes sampled spheres and their visibility matrix and derives portals, edges and the grid.
+  // Takes sampled spheres and derives portals, edges and the grid; visibility rows are traced
+  // against rays when first asked for.
+  Roadmap(const BuildParams& params, uint64_t scene_hash, const geometry::Aabb& bounds, std::vector<Sphere> spheres,
+          std::shared_ptr<const scene::RayScene> rays);
+  // Same, with every visibility row given (n x n, symmetric): the full-matrix reference.
   Roadmap(const BuildParams& params, uint64_t scene_hash, const geometry::Aabb& bounds, std::vector<Sphere> spheres,
           std::vector<uint8_t> visibility);
 
@@ -81,7 +87,10 @@ class Roadmap {
   const std::vector<Portal>& portals() const { return portals_; }
   int32_t node_count() const { return static_cast<int32_t>(portals_.size()); }
   int64_t edge_count() const { return static_cast<int64_t>(edges_.size()) / 2; }
-  const std::vector<uint8_t>& visibility_matrix() const { return visibility_; }
+  // Every row, traced now where missing: O(n^2) rays, for tests and tools, never planning.
+  std::vector<uint8_t> visibility_matrix() const;
+  // Rows traced (or given) so far; shared by every copy of this roadmap.
+  int32_t visibility_rows_ready() const { return visibility_ ? visibility_->rows_ready() : 0; }
   const SphereGrid& grid() const { return grid_; }
 
   // Edges out of a portal.
@@ -92,18 +101,19 @@ class Roadmap {
   const int32_t* portals_end(int32_t sphere) const { return sphere_portals_.data() + sphere_offset_[sphere + 1]; }
 
   // Fraction in [0,1] of rays between the two spheres that were unobstructed.
-  double visibility(int32_t a, int32_t b) const {
-    return visibility_[static_cast<size_t>(a) * spheres_.size() + b] / 255.0;
-  }
-  // Row a of the matrix (255 = fully visible): one sphere against all, contiguous. The matrix
-  // is symmetric, so a planner looking up "sphere s sees target sphere t" reads row t.
-  const uint8_t* visibility_row(int32_t a) const { return visibility_.data() + static_cast<size_t>(a) * spheres_.size(); }
+  double visibility(int32_t a, int32_t b) const { return visibility_->pair(a, b) / 255.0; }
+  // Row a (255 = fully visible): one sphere against all, contiguous, valid while any copy of
+  // this roadmap lives. Visibility is symmetric, so a planner looking up "sphere s sees target
+  // sphere t" reads row t. Traced on first use (~n * visibility_rays rays, a few ms for 5k
+  // spheres), then cached for every plan and drone; safe to call from several threads.
+  const uint8_t* visibility_row(int32_t a) const { return visibility_->row(a); }
   // Spheres whose interior contains p.
   std::vector<int32_t> spheres_containing(const Vec3& p) const;
   // The sphere whose surface is nearest p (inside counts as negative distance); -1 if none.
   int32_t nearest_sphere(const Vec3& p) const;
 
  private:
+  void derive_graph();
   void derive_portals();
   void derive_edges();
 
@@ -112,7 +122,7 @@ class Roadmap {
   uint64_t scene_hash_ = 0;
   geometry::Aabb bounds_;
   std::vector<Sphere> spheres_;
-  std::vector<uint8_t> visibility_;  // n x n, symmetric, 255 = fully visible
+  std::shared_ptr<const VisibilityRows> visibility_;
   std::vector<Portal> portals_;
   std::vector<int32_t> edge_offset_;
   std::vector<Edge> edges_;
@@ -121,13 +131,12 @@ class Roadmap {
   SphereGrid grid_;
 };
 
-// Samples the static free space and computes sphere visibility. Deterministic for a given
-// seed whatever params.threads is. Throws Error(Cancelled) when progress asks to stop.
+// Samples the static free space and derives the graph; visibility is traced later, by row, as
+// plans ask for it. Deterministic for a given seed whatever params.threads is. Throws
+// Error(Cancelled) when progress asks to stop.
 Roadmap build_roadmap(const scene::Scene& scene, const BuildParams& params, const ProgressFn& progress = {});
 
-// Sampling and visibility stages on their own (build_roadmap chains them).
+// The sampling stage on its own.
 std::vector<Sphere> sample_spheres(const scene::Scene& scene, const BuildParams& params, const ProgressFn& progress);
-std::vector<uint8_t> sphere_visibility(const scene::Scene& scene, const std::vector<Sphere>& spheres,
-                                       const BuildParams& params, const ProgressFn& progress);
 
 }  // namespace dronecine::roadmap

@@ -42,7 +42,6 @@ std::string payload_of(const Roadmap& map) {
     put(out, s.centre.z());
     put(out, s.radius);
   }
-  out.append(reinterpret_cast<const char*>(map.visibility_matrix().data()), map.visibility_matrix().size());
   return out;
 }
 
@@ -72,7 +71,7 @@ void check_header(const Header& h, const std::string& path, uint64_t scene_hash,
     fail(Status::BadFormat, "'", path, "' is not a dronecine roadmap cache (bad magic)");
   if (h.version != kCacheVersion)
     fail(Status::BadFormat, "roadmap cache '", path, "' has format version ", h.version, ", this library reads ",
-         kCacheVersion);
+         kCacheVersion, h.version == 1 ? " (version 1 stored the visibility matrix, now traced on demand)" : "");
   if (h.scene_hash != scene_hash)
     fail(Status::BadFormat, "roadmap cache '", path, "' is stale: built for scene hash ", std::hex, h.scene_hash,
          ", the loaded scene has ", scene_hash);
@@ -107,14 +106,6 @@ std::vector<Sphere> parse_spheres(const std::string& buf, size_t& at, uint32_t n
   return spheres;
 }
 
-void check_visibility(const std::string& buf, size_t at, uint32_t n, const std::string& path) {
-  const auto* vis = reinterpret_cast<const unsigned char*>(buf.data() + at);
-  for (uint32_t a = 0; a < n; ++a)
-    for (uint32_t b = a + 1; b < n; ++b)
-      if (vis[static_cast<size_t>(a) * n + b] != vis[static_cast<size_t>(b) * n + a])
-        fail(Status::BadFormat, "roadmap cache '", path, "': visibility of spheres ", a, " and ", b, " is not symmetric");
-}
-
 }  // namespace
 
 void save_roadmap(const Roadmap& map, const std::string& path) {
@@ -141,7 +132,7 @@ void save_roadmap(const Roadmap& map, const std::string& path) {
 }
 
 Roadmap load_roadmap(const std::string& path, uint64_t scene_hash, const BuildParams& params,
-                     const geometry::Aabb& bounds) {
+                     const geometry::Aabb& bounds, std::shared_ptr<const scene::RayScene> rays) {
   const std::string buf = read_all(path);
   if (buf.size() < sizeof(Header)) fail(Status::BadFormat, "roadmap cache '", path, "' is shorter than its header");
   Header h;
@@ -154,12 +145,9 @@ Roadmap load_roadmap(const std::string& path, uint64_t scene_hash, const BuildPa
   if (n == 0 || n > static_cast<uint32_t>(params.max_spheres))
     fail(Status::BadFormat, "roadmap cache '", path, "' has ", n, " spheres");
   auto spheres = parse_spheres(buf, at, n, path, params, bounds);
-  const size_t vis_bytes = static_cast<size_t>(n) * n;
-  if (buf.size() - at != vis_bytes)
-    fail(Status::BadFormat, "roadmap cache '", path, "' has ", buf.size() - at, " visibility bytes, expected ", vis_bytes);
-  check_visibility(buf, at, n, path);
-  std::vector<uint8_t> vis(buf.begin() + static_cast<std::ptrdiff_t>(at), buf.end());
-  return Roadmap(params, scene_hash, bounds, std::move(spheres), std::move(vis));
+  if (at != buf.size())
+    fail(Status::BadFormat, "roadmap cache '", path, "' has ", buf.size() - at, " bytes after its ", n, " spheres");
+  return Roadmap(params, scene_hash, bounds, std::move(spheres), std::move(rays));
 }
 
 CachedBuild load_or_build(const scene::Scene& scene, const BuildParams& params, const std::string& path,
@@ -171,7 +159,7 @@ CachedBuild load_or_build(const scene::Scene& scene, const BuildParams& params, 
   std::string reason;
   if (!path.empty() && std::filesystem::exists(path)) {
     try {
-      out.map = load_roadmap(path, scene.content_hash(), params, scene.bounds());
+      out.map = load_roadmap(path, scene.content_hash(), params, scene.bounds(), scene.static_rays());
       out.outcome = CacheOutcome::Loaded;
       out.message = "loaded roadmap cache '" + path + "'";
       return out;

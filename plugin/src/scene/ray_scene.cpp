@@ -146,6 +146,49 @@ bool RayScene::occluded(const Vec3& a, const Vec3& b) const {
   return embree_occluded(scene_, a + lo * d, a + hi * d, 0.0f, 1.0f);
 }
 
+void RayScene::occluded_many(const Vec3* a, const Vec3* b, size_t n, uint8_t* hit) const {
+  constexpr int kLanes = 16;
+  const geometry::Aabb reach = reach_of(scene_);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCRay16 r;
+  int valid[kLanes];
+  size_t lane_of[kLanes];
+  int lanes = 0;
+  auto flush = [&] {
+    for (int k = lanes; k < kLanes; ++k) valid[k] = 0;
+    rtcOccluded16(valid, scene_, &ctx, &r);
+    for (int k = 0; k < lanes; ++k) hit[lane_of[k]] = r.tfar[k] < 0 ? 1 : 0;
+    lanes = 0;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (!(geometry::finite(a[i]) && geometry::finite(b[i]) && reach.contains(a[i]) && reach.contains(b[i]))) {
+      hit[i] = occluded(a[i], b[i]) ? 1 : 0;
+      continue;
+    }
+    // Exactly the single-ray inputs of embree_occluded, so the packet sees the same floats.
+    const Vec3 d = b[i] - a[i];
+    const int k = lanes;
+    r.org_x[k] = static_cast<float>(a[i].x());
+    r.org_y[k] = static_cast<float>(a[i].y());
+    r.org_z[k] = static_cast<float>(a[i].z());
+    r.dir_x[k] = static_cast<float>(d.x());
+    r.dir_y[k] = static_cast<float>(d.y());
+    r.dir_z[k] = static_cast<float>(d.z());
+    r.tnear[k] = kSegmentEpsilon;
+    r.tfar[k] = 1.0f - kSegmentEpsilon;
+    r.time[k] = 0.0f;
+    r.mask[k] = 0xffffffffu;
+    r.id[k] = 0;
+    r.flags[k] = 0;
+    valid[k] = -1;
+    lane_of[k] = i;
+    if (++lanes == kLanes) flush();
+  }
+  if (lanes > 0) flush();
+}
+
 int RayScene::crossings(const Vec3& o, const Vec3& d) const {
   int n = 0;
   double t = 0;

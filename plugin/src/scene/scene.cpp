@@ -34,7 +34,7 @@ Scene::Scene(TriangleMesh mesh, const SceneSettings& settings) : mesh_(std::move
   h.add_span(bounds_.min.data(), 3);
   h.add_span(bounds_.max.data(), 3);
   hash_ = h.value();
-  rays_ = std::make_unique<RayScene>(mesh_);
+  rays_ = std::make_shared<const RayScene>(mesh_);
   collision_ = std::make_unique<CollisionScene>(mesh_);
 }
 

@@ -53,6 +53,9 @@ class Scene {
   double clearance(const Vec3& p, Vec3* closest = nullptr) const;
   // Sphere touches geometry, an obstacle, or leaves the bounds.
   bool sphere_collides(const Vec3& c, double radius, bool with_obstacles = true) const;
+  // The Embree BVH of the static mesh, shared: a roadmap keeps it to trace visibility rows
+  // on demand, even after this scene is replaced. Thread-safe for concurrent queries.
+  std::shared_ptr<const RayScene> static_rays() const { return rays_; }
   // Approximate free fraction of the bounds volume (deterministic sampling).
   double free_volume_estimate(int samples = 4096) const;
 
@@ -60,7 +63,7 @@ class Scene {
   TriangleMesh mesh_;
   geometry::Aabb bounds_;
   uint64_t hash_ = 0;
-  std::unique_ptr<RayScene> rays_;
+  std::shared_ptr<const RayScene> rays_;
   std::unique_ptr<CollisionScene> collision_;
   ObstacleSet obstacles_;
 };
