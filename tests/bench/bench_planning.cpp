@@ -116,6 +116,12 @@ double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Per-plan CPU times, for the tail: the mean hides the few long cross-scene queries that
 // decide whether a director's replan arrives in time.
 struct Latencies {
@@ -219,16 +225,22 @@ void BM_Sketch(benchmark::State& st) {
 // row): wall ms per sphere, and the first framing plan's extra cost of tracing its two rows.
 void BM_RoadmapBuild(benchmark::State& st) {
   World& w = world(static_cast<int>(st.range(0)));
-  double wall = 0, spheres = 0;
+  double wall = 0, cpu = 0, spheres = 0;
   for (auto _ : st) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = process_cpu_seconds();
     const roadmap::Roadmap map = roadmap::build_roadmap(*w.scene, roadmap::BuildParams{});
+    cpu += process_cpu_seconds() - c0;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     spheres += static_cast<double>(map.spheres().size());
     benchmark::DoNotOptimize(map.node_count());
   }
   st.counters["spheres"] = static_cast<double>(w.map.spheres().size());
   st.counters["wall_ms_per_sphere"] = spheres > 0 ? 1e3 * wall / spheres : 0;
+  // Every thread's CPU (sampling runs on BuildParams::threads workers): on an idle machine
+  // with that many cores the wall time approaches cpu / threads.
+  st.counters["cpu_ms_per_sphere"] = spheres > 0 ? 1e3 * cpu / spheres : 0;
+  st.counters["cpu_s"] = cpu / std::max<double>(1, static_cast<double>(st.iterations()));
   // One visibility row on a fresh roadmap, the cost a plan pays the first time a target
   // stands in a sphere (median of 16 spheres spread over the scene).
   const roadmap::Roadmap fresh = roadmap::build_roadmap(*w.scene, roadmap::BuildParams{});
@@ -258,5 +270,5 @@ BENCHMARK_CAPTURE(BM_Framing, random_euclidean, plan::Metric::Euclidean, Queries
     ->DenseRange(0, 3)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sketch)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RoadmapBuild)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_RoadmapBuild)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime();
 BENCHMARK_MAIN();

@@ -217,6 +217,21 @@ class FramingSearch {
     if (std::isfinite(c)) relax(j, c);
   }
 
+  // The sphere s of the arc u was reached through from its parent portal p, when every arc
+  // of u inside s can be skipped exactly: p has an edge to each portal j of s, every arc in s
+  // has the same weight w_s, and D is a metric, so g_p + w_s D(p, j) <= g_u + w_s D(u, j) by
+  // the triangle inequality; p was expanded, so j already holds that cost or better. Only
+  // when s is untouched by obstacles and regions: then p -> j is as usable as u -> j.
+  // -1 when nothing can be skipped (u reached from the start, or s touched).
+  int32_t sphere_reached_through(int32_t u) const {
+    const int64_t p = pl_.ws_.parent(u);
+    if (p < 0 || p >= n_) return -1;
+    const auto& pp = in_.map.portals()[p];
+    const auto& pu = in_.map.portals()[u];
+    const int32_t s = pp.sphere_a == pu.sphere_a || pp.sphere_a == pu.sphere_b ? pp.sphere_a : pp.sphere_b;
+    return in_.tags.sphere_blocked(s) ? -1 : s;
+  }
+
   template <typename Relax>
   void expand(int32_t u, Relax& relax) {
     const auto& map = in_.map;
@@ -229,8 +244,10 @@ class FramingSearch {
       return;
     }
     const auto& obstacles = in_.scene.obstacles();
+    const int32_t skip = sphere_reached_through(u);
     for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
-      if (in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e)) relax_arc(relax, tu, e->to, e->sphere, e->length);
+      if (e->sphere != skip && in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e))
+        relax_arc(relax, tu, e->to, e->sphere, e->length);
     if (pl_.goal_mark_[u] == pl_.goal_stamp_) {
       const int32_t s = pl_.goal_link_sphere_[u];
       relax_arc(relax, tu, goal, s >= 0 ? s : goal_.occlusion_sphere, pl_.goal_link_[u]);
