@@ -26,6 +26,10 @@ REPS = 5
 def growth(med, a, b):
     return math.log(med[b]["time"] / med[a]["time"]) / math.log(4)
 
+def spread(med, names, field):
+    values = [med[n][field] for n in names]
+    return "%.3g-%.3g" % (min(values), max(values))
+
 METRICS = [
     ("C4 smoothing, 40 segments (interior point)", "bench_smoothing", "BM_SmoothPortals/40", "time", "ms", "<= 3 ms", "58-78 ms"),
     ("C4 smoothing, 40 segments / closed form, same run", "bench_smoothing", "BM_SmoothPortals/40", "ratio_to_closed_form", "x", "<= 20x", "-"),
@@ -33,9 +37,16 @@ METRICS = [
      lambda med: growth(med, "BM_SmoothPortals/40", "BM_SmoothPortals/160"), None, "", "<= 1.2", "-"),
     ("C4 smoothing, 40 segments (Ipopt, reference)", "bench_smoothing", "BM_SmoothPortalsIpopt/40", "time", "ms", "-", "58-78 ms"),
     ("C4 smoothing, 160 segments (interior point)", "bench_smoothing", "BM_SmoothPortals/160", "time", "ms", "-", "-"),
-    ("Roadmap build, bench_high_30x30x5 (wall, 2 cores)", "bench_planning", "BM_RoadmapBuild/3", "real_time", "s", "<= 1 s", "-"),
+    ("Roadmap build, bench_high_30x30x5 (wall, 2 threads, shared machine)", "bench_planning", "BM_RoadmapBuild/3", "real_time", "s", "<= 1 s", "-"),
+    ("Roadmap build, bench_high_30x30x5 (CPU, all threads)", "bench_planning", "BM_RoadmapBuild/3", "cpu_s", "s", "-", "-"),
+    ("Roadmap build CPU per sphere, 4 paper scenes (min-max)", "bench_planning",
+     lambda med: spread(med, ["BM_RoadmapBuild/%d" % i for i in range(4)], "cpu_ms_per_sphere"), None, "ms", "flat", "-"),
+    ("Visibility row traced on first use, 5221 spheres", "bench_planning", "BM_RoadmapBuild/3", "row_ms", "ms", "-", "-"),
     ("Framing plan, viewpoint change, 22k roadmap (mean)", "bench_planning", "BM_Framing/tau/3", "time", "ms", "-", "55-69 ms"),
+    ("Framing plan, random set, 22k roadmap, p50", "bench_planning", "BM_Framing/random_tau/3", "p50_ms", "ms", "-", "55-69 ms"),
     ("Framing plan, random set, 22k roadmap, p99", "bench_planning", "BM_Framing/random_tau/3", "p99_ms", "ms", "<= 5 ms", "55-69 ms"),
+    ("Framing plan, random set, 22k roadmap, max", "bench_planning", "BM_Framing/random_tau/3", "max_ms", "ms", "-", "-"),
+    ("Sketch plan, 22k roadmap, p50", "bench_planning", "BM_Sketch/3", "p50_ms", "ms", "-", "98 ms"),
     ("Sketch plan, 22k roadmap, p99", "bench_planning", "BM_Sketch/3", "p99_ms", "ms", "<= 10 ms", "-"),
     ("Initial assignment, 4 drones", "bench_coordination", "BM_InitialAssignment/4", "time", "ms", "<= 50 ms", "980 ms"),
     ("Local repair of a frame, 4 drones", "bench_coordination", "BM_RepairMovedFrame/4", "time", "ms", "<= 0.5 ms", "-"),
@@ -45,7 +56,7 @@ METRICS = [
 # Run names may go on past the argument (/manual_time, /iterations:1), hence (/|$).
 FILTERS = {
     "bench_smoothing": "BM_SmoothPortals(Ipopt)?/(40|160)(/|$)",
-    "bench_planning": "BM_(Framing/(tau|random_tau)|Sketch|RoadmapBuild)/3(/|$)",
+    "bench_planning": "BM_(Framing/(tau|random_tau)|Sketch)/3(/|$)|BM_RoadmapBuild/[0-3](/|$)",
     "bench_coordination": "BM_(InitialAssignment|RepairMovedFrame)/4(/|$)|BM_DirectorStep/1(/|$)",
 }
 
@@ -65,12 +76,12 @@ def run(build, binary):
         manual = "manual_time" in name
         m["time"] = (b["real_time"] if manual else b["cpu_time"]) * scale
         m["real_time"] = b["real_time"] * scale
-        medians[re.sub(r"/manual_time$|/iterations:\d+", "", name)] = m
+        medians[re.sub(r"/manual_time$|/process_time$|/iterations:\d+", "", name)] = m
     return medians
 
 
 def fmt(v):
-    return "%.3g" % v
+    return v if isinstance(v, str) else "%.3g" % v
 
 
 def main():
