@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
       dc_context_destroy(ctx);
       return 1;
     }
-    if (out->plan_status != DC_PLAN_EXACT && out->plan_status != DC_PLAN_APPROXIMATE) {
+    /* Planning runs on a worker: until the first plan lands the drone holds station. */
+    if (!out->plan_pending && out->plan_status != DC_PLAN_EXACT && out->plan_status != DC_PLAN_APPROXIMATE) {
       fprintf(stderr, "planning failed: %s\n", dc_plan_status_name(out->plan_status));
       dc_context_destroy(ctx);
       return 1;
