@@ -1,6 +1,6 @@
 // Orientation solvers side by side: the exact zero-roll solver against the paper's Algorithm 1,
 // on requests with an exact answer (built from a random zero-roll pose) and on random ones
-// (mostly without). Counters: mean screen error and the share solved exactly.
+// (mostly without). Counters: mean screen error, the share solved exactly, iterations.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -45,16 +45,18 @@ void run(benchmark::State& s, orientation::Method m, bool feasible) {
   orientation::OrientationSettings st;
   st.method = m;
   size_t i = 0;
-  double err = 0, exact = 0, n = 0;
+  double err = 0, exact = 0, n = 0, evals = 0;
   for (auto _ : s) {
     const Request& r = rs[i++ & 511];
     const auto res = orientation::solve_orientation(r.eye, r.targets, r.want, kCam, kTilt, st);
     err += res.mean_screen_error;
     exact += res.exact;
+    evals += res.iterations;
     ++n;
   }
   s.counters["mean_error"] = err / n;
   s.counters["exact_share"] = exact / n;
+  s.counters["iterations"] = evals / n;  // Exact: error evaluations; Algorithm 1: alternations
   s.SetItemsProcessed(s.iterations());
 }
 

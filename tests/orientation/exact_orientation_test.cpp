@@ -95,7 +95,7 @@ TEST(ExactOrientation, FindsEveryExistingExactPose) {
 // pose better than the solver's by more than rounding.
 TEST(ExactOrientation, NeverBeatenByBruteForce) {
   Rng r(7);
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 120; ++i) {
     CameraModel cam;
     cam.fov_h = r.uni(0.8, 1.6);
     cam.aspect = r.uni(1.2, 1.9);

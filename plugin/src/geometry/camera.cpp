@@ -6,10 +6,6 @@
 
 namespace dronecine::geometry {
 
-namespace {
-// Depth below which a point counts as "at the eye": projecting it would divide by ~0.
-constexpr double kMinDepth = 1e-12;
-}  // namespace
 
 void validate(const CameraModel& cam) {
   if (!(cam.fov_h > 0 && cam.fov_h < kPi)) fail(Status::InvalidArgument, "camera fov_h must be in (0, pi) radians, got ", cam.fov_h);

@@ -19,6 +19,8 @@ struct CameraModel {
 // Throws Error(InvalidArgument) naming the bad field.
 void validate(const CameraModel& cam);
 double tan_half_fov_h(const CameraModel& cam);
+// Depth below which a point counts as "at the eye": projecting it would divide by ~0.
+constexpr double kMinDepth = 1e-12;
 double tan_half_fov_v(const CameraModel& cam);
 double fov_v(const CameraModel& cam);  // radians
 

@@ -27,13 +27,22 @@ namespace {
 
 // Tilts within this of the interval count as inside it: the closed form's rounding.
 constexpr double kTiltSlack = 1e-12;  // radians
-// Coarse grid of starts for the least-error search: 24 yaws (15 degrees apart) times 7 tilts.
+// Coarse grid of starts for the least-error search: 12 yaws (30 degrees apart) times 4 tilts.
 // With the single-target poses, the best kLocalStarts distinct ones (kDistinctStart radians
-// apart) are refined: the brute-force property test found no basin these miss.
-constexpr int kGridYaw = 24, kGridTilt = 7, kLocalStarts = 5;
+// apart) are refined: the brute-force property test found no basin these miss (24 x 7 grid
+// and 5 starts cost 2.4x the evaluations for a 0.1% lower mean error in bench_orientation).
+constexpr int kGridYaw = 12, kGridTilt = 4, kLocalStarts = 3;
 constexpr double kDistinctStart = 0.1;
-// Initial simplex of a local search (radians): about one grid cell.
+// Initial simplex of a local search (radians).
 constexpr double kSimplexStep = 0.15;
+// Coarse stage of every start, then the fine stage (simplex and first compass step of a few
+// coarse cells) for the best kFineStarts.
+constexpr double kCoarseTolerance = 1e-3;
+constexpr int kCoarseIterations = 80, kFineStarts = 1;
+// The least-error pose is refined to this (radians) at most: a billionth of a radian moves a
+// target ~1e-9 on screen, below anything the error could show; 1e-12 took 3x the evaluations.
+constexpr double kFineTolerance = 1e-9;
+constexpr double kFineStep = 4 * kCoarseTolerance;
 
 struct Candidate {
   double yaw, tilt;
@@ -72,6 +81,15 @@ struct Evaluator {
   std::span<const Vec2> desired;
   const geometry::TiltInterval& tilt;
   int evaluations = 0;
+  // Per target: direction from the eye, and the desired position in tangent units.
+  std::vector<Vec3> dir;
+  double th = 0, tv = 0;
+
+  Evaluator(const geometry::CameraModel& c, const Vec3& e, std::span<const Vec3> t, std::span<const Vec2> d,
+            const geometry::TiltInterval& ti)
+      : cam(c), eye(e), targets(t), desired(d), tilt(ti), th(geometry::tan_half_fov_h(c)), tv(geometry::tan_half_fov_v(c)) {
+    for (const Vec3& p : t) dir.push_back(p - e);
+  }
 
   Orientation pose(double yaw, double t) const {
     Orientation o;
@@ -79,21 +97,27 @@ struct Evaluator {
     o.tilt = tilt.clamp(t);
     return o;
   }
-  // mean_screen_error(residuals(...)) without the allocation: this runs thousands of times.
+  // mean_screen_error(residuals(...)) without allocation or Eigen rotations: this runs
+  // hundreds of times per solve. R = Rz(yaw) Rx(tilt) written out, so v = R^T d.
   double error(double yaw, double t) {
     ++evaluations;
-    const geometry::Mat3 R = geometry::camera_rotation(0.0, 0.0, wrap(yaw), tilt.clamp(t));
+    t = tilt.clamp(t);
+    const double cy = std::cos(yaw), sy = std::sin(yaw), ct = std::cos(t), st = std::sin(t);
     double sum = 0;
-    for (size_t i = 0; i < targets.size(); ++i) {
-      const geometry::ScreenPoint s = geometry::project(cam, R, eye, targets[i]);
-      if (s.in_front) {
-        sum += (s.xy - desired[i]).norm();
+    for (size_t i = 0; i < dir.size(); ++i) {
+      const Vec3& d = dir[i];
+      const double h1 = cy * d.x() + sy * d.y(), h2 = -sy * d.x() + cy * d.y();
+      const Vec3 v(h1, ct * h2 + st * d.z(), -st * h2 + ct * d.z());
+      if (v.y() > 0) {
+        const double depth = std::max(v.y(), geometry::kMinDepth);
+        const double ex = v.x() / (depth * th) - desired[i].x(), ey = v.z() / (depth * tv) - desired[i].y();
+        sum += std::sqrt(ex * ex + ey * ey);  // not hypot: 3x slower, and no overflow is possible here
       } else {
-        const Vec3 ray = geometry::view_ray(cam, R, desired[i]), v = targets[i] - eye;
+        const Vec3 ray = geometry::view_ray_camera_frame(cam, desired[i]);
         sum += kBehindPenalty + std::atan2(ray.cross(v).norm(), ray.dot(v));
       }
     }
-    return sum / static_cast<double>(targets.size());
+    return sum / static_cast<double>(dir.size());
   }
 };
 
@@ -104,9 +128,9 @@ struct LocalResult {
 
 // Nelder-Mead on (yaw, tilt); the tilt is clamped inside the evaluation, so a minimum on a
 // tilt limit is reached from the flat outside.
-LocalResult nelder_mead(Evaluator& ev, Candidate start, double epsilon, int max_iterations) {
+LocalResult nelder_mead(Evaluator& ev, Candidate start, double epsilon, int max_iterations, double step = kSimplexStep) {
   const auto m = geometry::nelder_mead([&](const Vec2& x) { return ev.error(x.x(), x.y()); }, Vec2(start.yaw, start.tilt),
-                                       kSimplexStep, epsilon, max_iterations);
+                                       step, epsilon, max_iterations);
   return {m.x.x(), ev.tilt.clamp(m.x.y()), m.value, m.converged};
 }
 
@@ -114,9 +138,9 @@ LocalResult nelder_mead(Evaluator& ev, Candidate start, double epsilon, int max_
 // (where the clamped error is flat in tilt) and stalls in the V-shaped valley of a target
 // placed exactly; axis moves with a halving step get out of both. Converged when no move of
 // the final step (below epsilon) improves.
-LocalResult polish(Evaluator& ev, LocalResult l, double epsilon, int max_iterations) {
+LocalResult polish(Evaluator& ev, LocalResult l, double epsilon, int max_iterations, double step) {
   int moves = 0;
-  for (double h = kSimplexStep / 8; h >= epsilon / 2; h *= 0.5) {
+  for (double h = step; h >= epsilon / 2; h *= 0.5) {
     for (bool moved = true; moved && moves < max_iterations;) {
       moved = false;
       for (const auto& [dy, dt] : {std::pair{h, 0.0}, {-h, 0.0}, {0.0, h}, {0.0, -h}}) {
@@ -144,7 +168,7 @@ bool all_exact(const std::vector<TargetResidual>& r) {
 OrientationResult solve_exact(const Vec3& eye, std::span<const Vec3> targets, std::span<const Vec2> desired,
                               const geometry::CameraModel& cam, const geometry::TiltInterval& tilt,
                               const OrientationSettings& settings) {
-  Evaluator ev{cam, eye, targets, desired, tilt};
+  Evaluator ev(cam, eye, targets, desired, tilt);
   OrientationResult best;
   best.orientation = look_at_orientation(eye, targets, tilt);
   best.residuals = residuals(cam, eye, best.orientation, targets, desired);
@@ -196,9 +220,19 @@ OrientationResult solve_exact(const Vec3& eye, std::span<const Vec3> targets, st
     if (distinct) chosen.push_back(c);
     if (static_cast<int>(chosen.size()) == kLocalStarts) break;
   }
-  for (const Candidate& c : chosen) {
-    const LocalResult l = polish(ev, nelder_mead(ev, c, settings.epsilon, settings.max_iterations), settings.epsilon,
-                                 settings.max_iterations);
+  // Every start is run down to a coarse tolerance; only the best is refined: the basins are
+  // told apart at 1e-3 rad, and refining every start cost 3x the evaluations.
+  std::vector<LocalResult> coarse;
+  for (const Candidate& c : chosen) coarse.push_back(nelder_mead(ev, c, std::max(settings.epsilon, kCoarseTolerance), kCoarseIterations));
+  std::sort(coarse.begin(), coarse.end(), [](const LocalResult& a, const LocalResult& b) { return a.error < b.error; });
+  for (size_t k = 0; k < coarse.size(); ++k) {
+    if (static_cast<int>(k) >= kFineStarts) {
+      consider(coarse[k].yaw, coarse[k].tilt, false);
+      continue;
+    }
+    const double tol = std::max(settings.epsilon, kFineTolerance);
+    const LocalResult l = polish(ev, nelder_mead(ev, {coarse[k].yaw, coarse[k].tilt}, tol, settings.max_iterations, kFineStep),
+                                 tol, settings.max_iterations, kFineStep);
     consider(l.yaw, l.tilt, l.converged);
   }
   best.iterations = ev.evaluations;

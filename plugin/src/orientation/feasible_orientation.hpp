@@ -25,7 +25,8 @@ struct OrientationSettings {
   // Stop when |delta yaw| and |delta tilt| of an iteration are both below this (radians).
   // 1e-12: the corrections converge linearly, so this reaches double precision on screen.
   double epsilon = 1e-12;
-  // Iteration cap (Algorithm 1: alternations; Exact: local-search iterations per start); the
+  // Exact: the least-error refinement stops at max(epsilon, 1e-9) rad (finer moves nothing on
+  // screen). Iteration cap (Algorithm 1: alternations; Exact: local-search iterations per start); the
   // alternation converges in tens of iterations except for targets near the vertical, where
   // the yaw correction has little grip.
   int max_iterations = 500;
