@@ -2,13 +2,14 @@
 // 1-4 drones, two actors on random waypoint paths (walks, runs, sudden turns), 1-3 obstacles
 // crossing at random times, headings and speeds up to the drones' maximum speed, random
 // framings and master switches. It prints and writes per-episode minimum clearances and
-// violations (docs/safety.md); episodes with an obstacle at least as fast as a drone can fly
-// are counted separately and named. Exit status 3 when a drone was inside its radius in any
-// other episode.
+// violations (docs/safety.md); episodes whose every contact had no escape at all (the
+// "unfleeable" rule below) are counted separately and named. Exit status 3 when a drone was
+// inside its radius in any other episode.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include "run_loop.hpp"
@@ -35,6 +36,8 @@ struct Rng {
   int pick(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
 };
 
+// m, horizontal distance of a drone's start from an actor's: the drones' safety distance.
+constexpr double kActorStartClearance = 1.2;
 // Studio floor area the actors and drones use (the room is 14 x 12 m with a stage).
 constexpr double kXLo = 1.5, kXHi = 12.5, kYLo = 1.5, kYHi = 10.5;
 
@@ -72,6 +75,171 @@ nlohmann::json crossing(Rng& r, const dc_vec3& through, double speed, double t_c
   return o;
 }
 
+// ---- The "unfleeable" rule (docs/safety.md) -------------------------------------------
+// A contact counts apart only when no escape existed: from the drone's recorded state at the
+// moment the hazard's current straight-line motion began (its last start or sudden turn, when
+// a constant-velocity prediction first showed where it was going), no full-thrust flight in
+// any of kFleeDirections constant directions keeps it outside its radius of the hazard's
+// actual motion until kFleeAfter seconds past the contact. The escape flies the simulator's
+// airframe (its attitude lag from the recorded attitude, full tilt, drag, vertical speed) and
+// is generous to the drone (no walls but floor and ceiling, no speed cap, the full tilt where
+// the filter counts on brake_fraction of it), so an episode counted apart had no way out.
+constexpr int kFleeDirections = 32;
+constexpr double kFleeAfter = 0.5;      // s past the contact the escape must still hold
+constexpr double kFleeStep = 1.0 / 120;  // s, integration step of the escape
+constexpr double kTurn = 0.05;           // m/s: a velocity change above this is a new motion
+constexpr double kGravity = 9.80665;
+
+double shape_gap(const dc_obstacle_desc& o, const dc_vec3& at) {
+  const double dx = at.x - o.centre.x, dy = at.y - o.centre.y, dz = at.z - o.centre.z;
+  switch (o.kind) {
+    case DC_SHAPE_SPHERE: return std::sqrt(dx * dx + dy * dy + dz * dz) - o.radius;
+    case DC_SHAPE_CAPSULE: {
+      const double z = dz - std::clamp(dz, -o.half_height, o.half_height);
+      return std::sqrt(dx * dx + dy * dy + z * z) - o.radius;
+    }
+    default: {
+      const double c = std::cos(o.yaw), sn = std::sin(o.yaw);
+      const double q[3] = {std::abs(c * dx + sn * dy) - o.half_extents.x, std::abs(-sn * dx + c * dy) - o.half_extents.y,
+                           std::abs(dz) - o.half_extents.z};
+      double out = 0, in = std::max({q[0], q[1], q[2]});
+      for (double v : q) out += std::max(v, 0.0) * std::max(v, 0.0);
+      return std::sqrt(out) + std::min(in, 0.0);
+    }
+  }
+}
+
+// One moving hazard as the scenario scripted it: gap from a point at time t, and its velocity.
+struct MovingHazard {
+  std::function<double(const dc_vec3&, double)> gap;
+  std::function<dc_vec3(double)> velocity;
+};
+
+std::vector<std::pair<int, MovingHazard>> moving_hazards(const ScenarioRun& run, double target_radius) {
+  std::vector<std::pair<int, MovingHazard>> out;
+  const double floor_z = run.doc()["scene"].value("floor_z", 0.0);
+  for (const auto& tg : run.targets()) {
+    const auto* track = &tg.track;
+    out.push_back({DC_HAZARD_TARGET,
+                   {[track, floor_z, target_radius](const dc_vec3& p, double t) {
+                      const auto h = track->position(t);
+                      const double z = std::clamp(p.z, std::min(floor_z, h.z()), h.z());
+                      return std::sqrt((p.x - h.x()) * (p.x - h.x()) + (p.y - h.y()) * (p.y - h.y()) + (p.z - z) * (p.z - z)) - target_radius;
+                    },
+                    [track](double t) {
+                      const auto v = track->velocity(t);
+                      return dc_vec3{v.x(), v.y(), v.z()};
+                    }}});
+  }
+  const size_t n = run.obstacles_at(0).size();
+  for (size_t k = 0; k < n; ++k)
+    out.push_back({DC_HAZARD_OBSTACLE,
+                   {[&run, k](const dc_vec3& p, double t) { return shape_gap(run.obstacles_at(t)[k], p); },
+                    [&run, k](double t) {
+                      const double h = 1e-3;
+                      const auto a = run.obstacles_at(std::max(0.0, t - h))[k].centre, b = run.obstacles_at(t + h)[k].centre;
+                      const double span = t + h - std::max(0.0, t - h);
+                      return dc_vec3{(b.x - a.x) / span, (b.y - a.y) / span, (b.z - a.z) / span};
+                    }}});
+  return out;
+}
+
+// Whether some full-thrust escape from the drone's state at t_start keeps it outside `radius`
+// of h until t_end.
+bool escape_exists(const RunDrone& d, const Sample& from, const MovingHazard& h, double t_end, double floor_z, double ceiling_z) {
+  const auto& P = d.quad->params();
+  const double r = d.settings.radius, yaw = from.state.yaw;
+  const double lag = 1 - std::exp(-kFleeStep / P.attitude_time_constant);
+  for (int k = 0; k < kFleeDirections; ++k)
+    for (int vert = -1; vert <= 1; ++vert) {
+      const double ang = 2 * M_PI * k / kFleeDirections;
+      dc_vec3 p = from.state.position, v = from.state.velocity;
+      // World-frame tilt (rad, x and y), from the recorded attitude, turning towards full tilt
+      // along the escape with the autopilot's time constant.
+      double tx = from.state.roll * std::cos(yaw) + from.state.pitch * std::sin(yaw);
+      double ty = from.state.roll * std::sin(yaw) - from.state.pitch * std::cos(yaw);
+      bool clear = true;
+      for (double t = from.t; t <= t_end && clear; t += kFleeStep) {
+        tx += (P.max_tilt * std::cos(ang) - tx) * lag;
+        ty += (P.max_tilt * std::sin(ang) - ty) * lag;
+        v.x += (kGravity * std::tan(tx) - P.drag * v.x) * kFleeStep;
+        v.y += (kGravity * std::tan(ty) - P.drag * v.y) * kFleeStep;
+        v.z += (vert * P.max_vertical_speed - v.z) * (1 - std::exp(-kFleeStep / P.vertical_time_constant));
+        p.x += v.x * kFleeStep, p.y += v.y * kFleeStep;
+        p.z = std::clamp(p.z + v.z * kFleeStep, floor_z + r, ceiling_z - r);
+        clear = h.gap(p, t + kFleeStep) >= r;
+      }
+      if (clear) return true;
+    }
+  return false;
+}
+
+// Every entry of drone d into contact with a moving hazard that had no escape, as JSON
+// (empty: every contact of d was avoidable, or d had none). `avoidable` counts the others.
+nlohmann::json unfleeable_contacts(const ScenarioRun& run, const RunDrone& d, double target_radius, int& avoidable) {
+  nlohmann::json out = nlohmann::json::array();
+  const auto& S = d.samples;
+  const auto hazards = moving_hazards(run, target_radius);
+  const double floor_z = run.doc()["scene"].value("floor_z", 0.0), ceiling_z = run.doc()["scene"].value("ceiling_z", 4.0);
+  bool inside = false;
+  for (size_t i = 0; i < S.size(); ++i) {
+    int kind = -1;
+    for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k)
+      if (S[i].out.clearance[k] < d.settings.radius && (kind < 0 || S[i].out.clearance[k] < S[i].out.clearance[kind])) kind = k;
+    const bool entered = kind >= 0 && !inside;
+    inside = kind >= 0;
+    if (!entered) continue;
+    // The moving hazard of that kind nearest to the drone now.
+    const MovingHazard* h = nullptr;
+    double best = INFINITY;
+    for (const auto& [hk, mh] : hazards)
+      if (hk == kind) {
+        const double g = mh.gap(S[i].state.position, S[i].t);
+        if (g < best) best = g, h = &mh;
+      }
+    size_t s = i;
+    if (h) {
+      const auto vc = h->velocity(S[i].t);
+      while (s > 0) {
+        const auto vp = h->velocity(S[s - 1].t);
+        if (std::hypot(vp.x - vc.x, vp.y - vc.y, vp.z - vc.z) > kTurn) break;
+        --s;
+      }
+    }
+    if (h && !escape_exists(d, S[s], *h, S[i].t + kFleeAfter, floor_z, ceiling_z))
+      out.push_back({{"t", S[i].t}, {"kind", hazard_name(kind)}, {"motion_began_t", S[s].t}});
+    else
+      ++avoidable;
+  }
+  return out;
+}
+
+// The first tick a drone is inside its radius, and what it was doing in the second before:
+// the classification docs/safety.md tabulates (hazard kind, phase, whether the filter acted).
+nlohmann::json first_contact(const RunDrone& d) {
+  const auto& S = d.samples;
+  for (size_t i = 0; i < S.size(); ++i) {
+    int kind = -1;
+    for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k)
+      if (S[i].out.clearance[k] < d.settings.radius && (kind < 0 || S[i].out.clearance[k] < S[i].out.clearance[kind])) kind = k;
+    if (kind < 0) continue;
+    int filtered = 0, dodging = 0, escaping = 0, master_change = 0;
+    const size_t from = i >= 30 ? i - 30 : 0;
+    for (size_t j = from; j <= i; ++j) {
+      filtered += (S[j].out.safety_flags & DC_SAFETY_FILTERED) != 0;
+      dodging += (S[j].out.safety_flags & DC_SAFETY_DODGING) != 0;
+      escaping += (S[j].out.safety_flags & DC_SAFETY_ESCAPING) != 0;
+      master_change += j > from && S[j].out.role != S[j - 1].out.role;
+    }
+    const auto& v = S[i].state.velocity;
+    return {{"drone", d.name}, {"t", S[i].t}, {"kind", hazard_name(kind)}, {"mode", S[i].out.mode}, {"role", S[i].out.role},
+            {"filtered_1s", filtered}, {"dodging_1s", dodging}, {"escaping_1s", escaping}, {"role_changes_1s", master_change},
+            {"speed", std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z)}, {"clearance", S[i].out.clearance[kind]},
+            {"clearance_1s_before", S[from].out.clearance[kind]}, {"threat_kind_1s_before", S[from].out.threat_kind}};
+  }
+  return nullptr;
+}
+
 struct Episode {
   nlohmann::json doc;
   double fastest_obstacle = 0, slowest_drone = 1e9;
@@ -98,6 +266,13 @@ Episode make_episode(const Context& probe, Rng& r, const StressOptions& opt, con
     probe.check(dc_scene_clearance(probe.get(), p, &c, nullptr), "dc_scene_clearance");
     bool apart = c > 0.9;
     for (const auto& q : starts) apart &= std::hypot(p.x - q.x, p.y - q.y) > 1.8;
+    // Not inside an actor's safety distance at take-off: a drone placed in contact with a
+    // person has no command that avoids it (most contacts of the first 1000-episode run,
+    // docs/safety.md). The actors still walk and run into drones after t = 0.
+    for (const auto& a : d["targets"]) {
+      const auto& w = a["waypoints"][0]["p"];
+      apart &= std::hypot(p.x - w[0].get<double>(), p.y - w[1].get<double>()) > kActorStartClearance;
+    }
     if (apart) starts.push_back(p);
   }
   d["drones"] = nlohmann::json::array();
@@ -143,9 +318,9 @@ int stress(StressOptions opt) {
   std::ofstream out(opt.output);
   if (!out) throw HostError("cannot write '" + opt.output + "'");
   nlohmann::json episodes = nlohmann::json::array();
-  int contact = 0, contact_fast = 0, fast = 0, margin_eps = 0;
+  int contact = 0, contact_unfleeable = 0, margin_eps = 0;
   double worst = INFINITY;
-  std::vector<int> named;
+  std::vector<int> named, named_unfleeable;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = opt.only >= 0 ? opt.only : 0; i < (opt.only >= 0 ? opt.only + 1 : opt.episodes); ++i) {
     Rng r(static_cast<uint32_t>(opt.seed) * 7919u + static_cast<uint32_t>(i));
@@ -159,7 +334,7 @@ int stress(StressOptions opt) {
     dc_safety_settings ss = dc_default_safety_settings();
     ctx.check(dc_safety_get(ctx.get(), &ss), "dc_safety_get");
     double ep_min = INFINITY;
-    int ep_contact = 0, ep_margin = 0;
+    int ep_contact = 0, ep_margin = 0, avoidable = 0, unfleeable = 0;
     nlohmann::json per = nlohmann::json::array();
     for (const auto& d : run.drones()) {
       const SafetyTally t = tally_safety(d, ss.margin);
@@ -167,34 +342,39 @@ int stress(StressOptions opt) {
       ep_contact += t.contact_ticks();
       for (const auto& k : t.kind) ep_margin = std::max(ep_margin, k.under_margin);
       per.push_back({{"name", d.name}, {"safety", safety_json(t)}});
+      if (t.contact_ticks() > 0) {
+        per.back()["first_contact"] = first_contact(d);
+        per.back()["unfleeable"] = unfleeable_contacts(run, d, ss.target_radius, avoidable);
+        unfleeable += per.back()["unfleeable"].size();
+      }
     }
-    // At the drone's own speed limit an obstacle may out-run its escape: counted apart.
-    const bool at_speed = e.fastest_obstacle >= 0.95 * e.slowest_drone;
-    fast += at_speed;
-    (at_speed ? contact_fast : contact) += ep_contact > 0;
-    if (ep_contact > 0) named.push_back(i);
+    // Counted apart only when every contact of the episode had no escape (unfleeable_contacts).
+    const bool apart = ep_contact > 0 && avoidable == 0 && unfleeable > 0;
+    (apart ? contact_unfleeable : contact) += ep_contact > 0;
+    if (ep_contact > 0) (apart ? named_unfleeable : named).push_back(i);
     margin_eps += ep_margin > 0;
     worst = std::min(worst, ep_min);
     std::printf("episode %4d: %zu drones, %zu obstacles (fastest %.2f m/s, slowest drone %.2f m/s)%s: min clearance beyond radius %+.3f m, %d contact ticks, %d ticks inside margin\n",
                 i, run.drones().size(), e.doc["obstacles"].size(), e.fastest_obstacle, e.slowest_drone,
-                at_speed ? " [obstacle at drone speed]" : "", ep_min, ep_contact, ep_margin);
+                apart ? " [unfleeable]" : "", ep_min, ep_contact, ep_margin);
     std::fflush(stdout);
     episodes.push_back({{"episode", i}, {"drones", run.drones().size()}, {"obstacles", e.doc["obstacles"].size()},
                         {"fastest_obstacle_mps", e.fastest_obstacle}, {"slowest_drone_mps", e.slowest_drone},
-                        {"obstacle_at_drone_speed", at_speed}, {"min_clearance_beyond_radius_m", ep_min},
+                        {"unfleeable", apart}, {"min_clearance_beyond_radius_m", ep_min},
                         {"contact_ticks", ep_contact}, {"ticks_inside_margin", ep_margin}, {"per_drone", per}});
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int ran = static_cast<int>(episodes.size());
   const nlohmann::json summary = {{"episodes", ran}, {"seed", opt.seed}, {"duration_s", opt.duration},
-                                  {"episodes_with_contact", contact}, {"obstacle_at_drone_speed_episodes", fast},
-                                  {"contact_at_drone_speed", contact_fast}, {"episodes_inside_margin", margin_eps},
-                                  {"min_clearance_beyond_radius_m", worst}, {"contact_episodes", named}, {"seconds", secs}};
+                                  {"episodes_with_contact", contact}, {"unfleeable_contact_episodes", contact_unfleeable},
+                                  {"episodes_inside_margin", margin_eps}, {"min_clearance_beyond_radius_m", worst},
+                                  {"contact_episodes", named}, {"unfleeable_episodes", named_unfleeable}, {"seconds", secs}};
   out << nlohmann::json{{"summary", summary}, {"episodes", episodes}}.dump(1) << "\n";
   std::printf("stress: %d episodes (seed %d) in %.0f s: %d with a drone inside its radius, %d inside radius + margin, "
-              "min clearance beyond radius %+.3f m; %d with an obstacle at drone speed (%d of them with contact)\n",
-              ran, opt.seed, secs, contact, margin_eps, worst, fast, contact_fast);
+              "min clearance beyond radius %+.3f m; %d more with only unfleeable contacts\n",
+              ran, opt.seed, secs, contact, margin_eps, worst, contact_unfleeable);
   for (int i : named) std::printf("  contact in episode %d\n", i);
+  for (int i : named_unfleeable) std::printf("  unfleeable contact in episode %d\n", i);
   std::printf("wrote %s\n", opt.output.c_str());
   return contact > 0 ? kExitContact : 0;
 }

@@ -187,6 +187,45 @@ TEST(FilterClosedLoop, BacksAwayFromAnObstacleSlowerThanTheDrone) {
   }
 }
 
+// A hazard crossing at 3 m/s, faster than the drone can flee along its line in time, aimed
+// 0.1 m beside a hovering drone: the nearest-point condition alone would have it flee straight
+// ahead (and be caught); the closest-approach condition steps it out of the line instead.
+TEST(FilterClosedLoop, StepsOutOfTheLineOfAHazardFasterThanItCanFlee) {
+  const SafetySettings s;
+  const double radius = 0.35, r_obs = 0.3, speed = 3.0;
+  ModelDrone d;
+  d.p = Vec3(0, 0.1, 1.5);
+  Surroundings env;
+  env.drones.push_back({Vec3(-3.0, 0, 1.5), Vec3(speed, 0, 0), r_obs, 1});
+  double min_gap = INFINITY;
+  for (int i = 0; i < 75; ++i) {  // 2.5 s: it passes after 1 s
+    const Vec3 v_before = d.v;
+    auto hazards = hazards_at(env, d.p, d.p, INFINITY, s);
+    for (const Hazard& h : closest_approaches(env, d.p, d.v, s.horizon, INFINITY)) hazards.push_back(h);
+    const auto res = filter_command({d.p, v_before, 0}, control::Command{}, d.m, 1.0 / 30, radius, hazards, s);
+    d.advance(res.command, 1.0 / 30);
+    env.drones[0].position.x() += speed / 30;
+    min_gap = std::min(min_gap, (d.p - env.drones[0].position).norm() - r_obs);
+  }
+  EXPECT_GE(min_gap, radius) << "caught by the crossing hazard";
+  EXPECT_GT(std::abs(d.p.y() - 0.1), std::abs(d.p.x())) << "out of its line, not along it";
+  EXPECT_GT(d.p.y(), 0.1) << "on the side it already was";
+}
+
+TEST(Prediction, ClosestApproachIsAcrossTheLineAtTheRightTime) {
+  Surroundings env;
+  env.drones.push_back({Vec3(-3.0, 0, 1.5), Vec3(3.0, 0, 0), 0.3, 4});
+  const auto ahead = closest_approaches(env, Vec3(0, 0.5, 1.5), Vec3::Zero(), 2.5, INFINITY);
+  ASSERT_EQ(ahead.size(), 1u);
+  EXPECT_NEAR(ahead[0].time, 1.0, 0.051) << "3 m at 3 m/s";
+  EXPECT_NEAR(ahead[0].gap, 0.2, 1e-6) << "0.5 m beside its line, less its 0.3 m radius";
+  EXPECT_NEAR(ahead[0].normal.y(), 1.0, 1e-6) << "pointing out of its line, towards the drone";
+  EXPECT_EQ(ahead[0].index, 4);
+  env.drones[0].velocity = Vec3::Zero();
+  EXPECT_TRUE(closest_approaches(env, Vec3(0, 0.5, 1.5), Vec3::Zero(), 2.5, INFINITY).empty())
+      << "nothing moves: the nearest point now is the closest";
+}
+
 TEST(Prediction, EscapeGoesSidewaysOffAMovingObstaclesLineNeverTowardsIt) {
   Surroundings env;  // no scene: only the moving drone-sized hazard
   env.drones.push_back({Vec3(0, 0, 1.5), Vec3(1.1, 0, 0), 0.3, 7});

@@ -48,6 +48,7 @@ safety::Surroundings Director::surroundings_of(const World& w, const Drone& self
   safety::Surroundings env;
   env.scene = w.scene;
   if (w.scene) env.floor_z = w.scene->floor_z();
+  env.target_radius = safety_.target_radius;
   if (w.tags) env.regions = w.tags->regions();
   drones_.for_each([&](Id id, const Drone& o) {
     if (&o == &self) return;
@@ -74,7 +75,8 @@ void Director::guard(const safety::Surroundings& env, Drone& d) {
   if (!close.empty()) {
     const auto nearest = *std::min_element(close.begin(), close.end(), [](const auto& a, const auto& b) { return a.gap < b.gap; });
     std::optional<Vec3> out;
-    if (nearest.kind == safety::HazardKind::Obstacle || nearest.kind == safety::HazardKind::Drone)
+    if (nearest.kind == safety::HazardKind::Obstacle || nearest.kind == safety::HazardKind::Drone ||
+        nearest.kind == safety::HazardKind::Target)
       out = safety::escape_point(env, p, {nearest.kind, nearest.index, 0, nearest.gap}, safety_.horizon, need_soon, need_now);
     if (!out) out = p + nearest.normal * (need_soon - nearest.gap);
     d.dodge = out;
@@ -86,21 +88,25 @@ void Director::guard(const safety::Surroundings& env, Drone& d) {
   // A moving hazard predicted at the goal within the horizon: dodge before it arrives.
   const bool has_goal = d.mode == Mode::Idle || d.mode == Mode::Framing;
   const Vec3 goal = d.mode == Mode::Framing ? d.out.viewpoint : d.hold;
-  const auto threat = has_goal ? safety::predict_threat(env, goal, safety_.horizon, need_soon) : std::nullopt;
+  // A framing goal is placed by the actors and moves with them: predicting them at it would
+  // dodge every time they walk towards the camera. Escape (above) and the filter keep them.
+  safety::Surroundings at_goal = env;
+  at_goal.predict_targets = d.mode != Mode::Framing;
+  const auto threat = has_goal ? safety::predict_threat(at_goal, goal, safety_.horizon, need_soon) : std::nullopt;
   if (threat) {
     d.out.threat_kind = static_cast<int>(threat->kind);
     d.out.threat_time = threat->time;
-    const bool keep = d.dodge && safety::predicted_gap(env, *d.dodge, safety_.horizon) >= need_soon;
+    const bool keep = d.dodge && safety::predicted_gap(at_goal, *d.dodge, safety_.horizon) >= need_soon;
     if (!keep) {
-      auto q = safety::escape_point(env, goal, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
+      auto q = safety::escape_point(at_goal, goal, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
       // No dodge point near the goal: stay clear from where the drone is.
-      if (!q) q = safety::escape_point(env, p, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
+      if (!q) q = safety::escape_point(at_goal, p, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
       if (q) d.dodge = q;
     }
     d.out.dodging = d.dodge.has_value();
     return;
   }
-  if (d.dodge && safety::predicted_gap(env, goal, safety_.horizon) >= need_soon + kDodgeHysteresis) {
+  if (d.dodge && safety::predicted_gap(at_goal, goal, safety_.horizon) >= need_soon + kDodgeHysteresis) {
     // The way is clear again: back to the shot, on a fresh plan from where the drone is.
     d.dodge.reset();
     if (d.mode == Mode::Framing || d.mode == Mode::Sketch) d.needs_plan = true;
@@ -110,8 +116,12 @@ void Director::guard(const safety::Surroundings& env, Drone& d) {
 
 void Director::filter_command(const safety::Surroundings& env, Drone& d, double dt) {
   const Vec3 p = d.state.position, v = d.state.velocity;
-  const auto hazards = safety::hazards_at(env, p, p + v * kLookahead, std::numeric_limits<double>::infinity(), safety_);
+  auto hazards = safety::hazards_at(env, p, p + v * kLookahead, std::numeric_limits<double>::infinity(), safety_);
   d.out.gaps = safety::min_gaps(hazards);
+  // Where moving hazards will come nearest, so the filter starts a sideways escape while one
+  // still exists instead of fleeing straight ahead of a faster hazard once it is close.
+  for (auto& h : safety::closest_approaches(env, p, v, safety_.horizon, std::numeric_limits<double>::infinity()))
+    hazards.push_back(h);
   d.out.filtered = false;
   if (!safety_.filter) return;
   control::Command wanted;

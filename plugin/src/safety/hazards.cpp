@@ -74,6 +74,11 @@ void validate(const SafetySettings& s) {
     fail(Status::InvalidArgument, "target_radius must be in [0, 2] m, got ", s.target_radius);
 }
 
+double actor_gap(const Vec3& head, double floor_z, double radius, const Vec3& p) {
+  const double z = std::clamp(p.z(), std::min(floor_z, head.z()), head.z());
+  return (p - Vec3(head.x(), head.y(), z)).norm() - radius;
+}
+
 std::vector<Hazard> hazards_at(const Surroundings& s, const Vec3& p, const Vec3& lookahead, double reach,
                                const SafetySettings& settings) {
   std::vector<Hazard> out;

@@ -29,6 +29,9 @@ struct Hazard {
   double gap = 0;                 // m from the drone's centre to the hazard's surface (< 0 inside)
   Vec3 velocity = Vec3::Zero();   // m/s of the hazard's nearest point, world frame
   int32_t index = -1;             // obstacle or drone slot index, region index; -1 otherwise
+  // s ahead: 0 for the nearest point now; > 0 for a predicted closest approach (normal and gap
+  // then describe that moment, with the drone and the hazard both at their present velocity).
+  double time = 0;
 };
 
 struct Mover {  // another drone or an actor
@@ -44,7 +47,16 @@ struct Surroundings {
   std::vector<Mover> targets;                // actors: framed point (head) and velocity
   std::vector<roadmap::ConvexRegion> regions;  // the caller's no-fly regions
   double floor_z = 0;                        // where actors stand
+  double target_radius = 0.3;                // m, an actor's body (SafetySettings::target_radius)
+  // Whether predictions include the actors. A framing drone's goal moves with them (it is
+  // placed by them, beyond its safety distance), so a fixed-point prediction would dodge every
+  // step towards the shot; a hovering or sketching drone stays put while an actor walks in.
+  bool predict_targets = true;
 };
+
+// Surface distance from p to an actor standing with its framed point (head) at `head`: a
+// vertical capsule of `radius` from the head down to the floor.
+double actor_gap(const Vec3& head, double floor_z, double radius, const Vec3& p);
 
 // Hazards seen from p whose gap is below `reach` (m); a second static nearest point is taken
 // from p + lookahead, so a drone flying into a corner sees both walls.

@@ -1,5 +1,6 @@
 #include "safety/prediction.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -16,6 +17,11 @@ constexpr double kStill = 0.05;
 // Sideways search: steps (m) and reach (m) of the escape search.
 constexpr double kEscapeStep = 0.1;
 constexpr double kEscapeReach = 6.0;
+constexpr double kVerticalCost = 2.0;
+
+// Step of the central differences that give a predicted gap's outward direction (the actor
+// capsule and boxes have no nearest point at hand once moved on).
+constexpr double kGradientStep = 1e-4;  // m: well below any shape's size, well above rounding
 
 template <typename F>
 void for_each_moving(const Surroundings& s, F&& f) {
@@ -27,6 +33,12 @@ void for_each_moving(const Surroundings& s, F&& f) {
   for (const Mover& m : s.drones)
     f(HazardKind::Drone, m.index, m.position, m.velocity,
       [&m](const Vec3& p, double t) { return (p - (m.position + m.velocity * t)).norm() - m.radius; });
+  // Actors walk and run into still drones as surely as obstacles do: predicted the same way.
+  if (s.predict_targets)
+    for (const Mover& m : s.targets)
+      f(HazardKind::Target, m.index, m.position, m.velocity, [&m, &s](const Vec3& p, double t) {
+        return actor_gap(m.position + m.velocity * t, s.floor_z, s.target_radius, p);
+      });
 }
 
 bool statically_free(const Surroundings& s, const Vec3& p, double static_need) {
@@ -96,12 +108,47 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
     if (flat.norm() > 1e-6) directions.push_back(flat.normalized());
     directions.push_back(Vec3::UnitZ());
   }
+  // Nearest first, where a metre up counts kVerticalCost metres sideways: the AR.Drone climbs
+  // at 1 m/s but accelerates sideways at 2 m/s^2, and a hazard arriving fast is left sideways.
+  std::vector<std::pair<double, Vec3>> candidates;
   for (double dist = kEscapeStep; dist <= kEscapeReach + 1e-9; dist += kEscapeStep)
-    for (const Vec3& dir : directions) {
-      const Vec3 q = p + dir * dist;
-      if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need) return q;
-    }
+    for (const Vec3& dir : directions) candidates.push_back({dist * (std::abs(dir.z()) > 0.5 ? kVerticalCost : 1.0), dir * dist});
+  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [cost, offset] : candidates) {
+    const Vec3 q = p + offset;
+    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need) return q;
+  }
   return std::nullopt;
+}
+
+std::vector<Hazard> closest_approaches(const Surroundings& s, const Vec3& p, const Vec3& v, double horizon, double reach) {
+  std::vector<Hazard> out;
+  for_each_moving(s, [&](HazardKind kind, int32_t index, const Vec3&, const Vec3& w, const auto& gap_at) {
+    if ((v - w).norm() < kStill) return;  // no relative motion: the nearest point now is the closest
+    double best = std::numeric_limits<double>::infinity(), when = 0;
+    for (double t = kPredictionStep; t <= horizon + 1e-9; t += kPredictionStep) {
+      const double g = gap_at(p + v * t, t);
+      if (g < best) best = g, when = t;
+    }
+    if (!(best < reach)) return;
+    const Vec3 q = p + v * when;
+    Vec3 n;
+    for (int a = 0; a < 3; ++a) {
+      Vec3 e = Vec3::Zero();
+      e[a] = kGradientStep;
+      n[a] = gap_at(q + e, when) - gap_at(q - e, when);
+    }
+    if (n.norm() < 1e-12) return;
+    Hazard h;
+    h.kind = kind;
+    h.normal = n.normalized();
+    h.gap = best;
+    h.velocity = w;
+    h.index = index;
+    h.time = when;
+    out.push_back(h);
+  });
+  return out;
 }
 
 std::vector<roadmap::ConvexRegion> swept_regions(const Surroundings& s, double horizon, double grow) {

@@ -30,6 +30,12 @@ double predicted_gap(const Surroundings& s, const Vec3& p, double horizon);
 std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Threat& threat, double horizon, double need,
                                  double static_need);
 
+// For each moving hazard (obstacle, other drone, actor): the moment over (0, horizon] when it
+// comes nearest to a drone at p flying on at v, both at constant velocity, as a Hazard with
+// time > 0 (its normal points from the hazard to the drone at that moment). Only approaches
+// that come within `reach` (m, surface gap) are returned.
+std::vector<Hazard> closest_approaches(const Surroundings& s, const Vec3& p, const Vec3& v, double horizon, double reach);
+
 // Convex regions (oriented boxes) swept by each moving obstacle over the horizon, grown by
 // `grow` metres: the planner keeps paths out of where obstacles will be, not only where they are.
 std::vector<roadmap::ConvexRegion> swept_regions(const Surroundings& s, double horizon, double grow);

@@ -73,6 +73,12 @@ std::vector<Row> limit_rows(double yaw) {
   return {{r, -1}, {-r, -1}, {f, -1}, {-f, -1}, {z, -1}, {-z, -1}};
 }
 
+// The largest g . u any command within the limits reaches: the box |roll|, |pitch|, |vertical|
+// <= 1 in body axes, whose axes are orthonormal.
+double best_value(const Vec3& g, double yaw) {
+  return std::abs(g.dot(right_of(yaw))) + std::abs(g.dot(forward_of(yaw))) + std::abs(g.z());
+}
+
 }  // namespace
 
 double allowed_closing_speed(double room, double tau, double a) {
@@ -104,16 +110,56 @@ std::vector<Condition> conditions(const FilterState& x, const control::Quadrotor
   const Vec3 B(kGravity * m.max_tilt * T, kGravity * m.max_tilt * T, m.max_vertical_speed * kz);
   const Vec3 v0(x.velocity.x() * (1 - m.drag * T), x.velocity.y() * (1 - m.drag * T), x.velocity.z() * (1 - kz));
   const double brake = s.brake_fraction * kGravity * std::tan(m.max_tilt);
+  // One condition per hazard (closest approaches: only those still beyond the response time).
   std::vector<Condition> out;
+  std::vector<const Hazard*> from;
   for (const Hazard& h : hazards) {
+    if (h.time > 0) {
+      // A predicted closest approach t ahead, short of radius + margin by `deficit`: from the
+      // end of the response time the drone still has t_e to open the gap along n, braking
+      // away at `brake`. It keeps that possible when the velocity change the command makes
+      // now, held over t_e, covers what braking alone cannot:
+      //   n . (v'(u) - v) t_e + brake t_e^2 / 2 >= deficit.
+      // v'(u) = v makes it exactly "braking alone still suffices", so a drone that can wait
+      // is left alone; one that cannot starts sideways (n is across the hazard's line at
+      // the closest approach) long before the nearest-point condition below would act.
+      const double t_e = h.time - T;
+      if (t_e <= 0) continue;  // the nearest point now already governs
+      const double deficit = radius + s.margin - h.gap;
+      // Braking away counts only its horizontal part (the tilt); vertical help is in B.
+      const double brake_n = brake * std::hypot(h.normal.x(), h.normal.y());
+      const double need = (deficit - brake_n * t_e * t_e / 2) / t_e;
+      out.push_back({B.cwiseProduct(h.normal), need - h.normal.dot(v0 - x.velocity)});
+      from.push_back(&h);
+      continue;
+    }
     // Closing speed now and after T; the gap shrinks by their mean over T before braking starts.
     const double closing_now = -h.normal.dot(x.velocity - h.velocity);
     const double room = h.gap - radius - s.margin - std::max(0.0, closing_now) * T / 2;
     const double c_max = allowed_closing_speed(room, T / 2, brake);
     // -n . (v0 + B u - w) <= c_max   <=>   (B n) . u >= -c_max - n . (v0 - w)
     out.push_back({B.cwiseProduct(h.normal), -c_max - h.normal.dot(v0 - h.velocity)});
+    from.push_back(&h);
   }
-  return out;
+  // A moving hazard has two ways out: brake against it (its nearest point now) or step out of
+  // its line (its closest approach). Where one is out of the drone's reach and the other is
+  // not, the reachable one alone is kept: against a crossing hazard faster than the drone,
+  // braking means fleeing straight ahead of it and being caught; against a drone flying into a
+  // person, the sideways step may come too late while braking does not. Both stay when both
+  // or neither can be met (the solver then relaxes them together).
+  std::vector<bool> keep(out.size(), true);
+  const auto reachable = [&](const Condition& c) { return best_value(c.g, x.yaw) >= c.b - kFeasibilityTol; };
+  for (size_t i = 0; i < out.size(); ++i)
+    for (size_t j = 0; j < out.size(); ++j) {
+      const Hazard &hi = *from[i], &hj = *from[j];
+      if (i == j || hi.kind != hj.kind || hi.index != hj.index || (hi.time > 0) == (hj.time > 0)) continue;
+      if (hi.kind != HazardKind::Obstacle && hi.kind != HazardKind::Drone && hi.kind != HazardKind::Target) continue;
+      if (!reachable(out[i]) && reachable(out[j])) keep[i] = false;
+    }
+  std::vector<Condition> kept;
+  for (size_t i = 0; i < out.size(); ++i)
+    if (keep[i]) kept.push_back(out[i]);
+  return kept;
 }
 
 FilterResult filter_command(const FilterState& x, const control::Command& wanted, const control::QuadrotorModel& m,
