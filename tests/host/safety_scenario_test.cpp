@@ -92,3 +92,21 @@ TEST(SafetyScenario, CapsuleThroughTheFramingViewpointNeverTouches) {
   EXPECT_GE(o.min_gap, 0.35);
   EXPECT_EQ(o.tally.contact_ticks(), 0);
 }
+
+// Seed 1 episode 0 of `dronecine-host stress` (samples/scenarios/stress_s1_e0.json): a drone
+// dodging a crossing capsule flies at 2 m/s towards an actor walking its way. The filter has
+// two ways out of a moving hazard (brake against it, step out of its line); while one of them
+// dropped the braking condition whenever a closest approach lay ahead, the drone stepped
+// sideways too late and went 0.2 m inside its radius. Braking is reachable, stepping aside is
+// not: the reachable one is kept and the drone stays out.
+TEST(SafetyScenario, StressEpisodeDroneFlyingAtAnActorBrakes) {
+  Scenario sc = sample("stress_s1_e0.json", "safety_stress_s1_e0");
+  Context ctx;
+  ScenarioRun run(ctx, sc, true);
+  while (!run.finished()) run.tick();
+  const SafetyTally t = tally_safety(run.drones()[0], 0.2);
+  EXPECT_EQ(t.contact_ticks(), 0);
+  EXPECT_GE(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius);
+  EXPECT_LT(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius + 0.5) << "the actor did come close";
+  EXPECT_GT(t.filtered, 0) << "the filter acted";
+}
