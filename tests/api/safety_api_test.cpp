@@ -91,6 +91,11 @@ TEST(SafetyApi, CallerRegionsSurviveStepAndPlansAvoidThem) {
   int32_t n = 0;
   ASSERT_EQ(dc_step_results(x.c, &out, &n), DC_OK);
   ASSERT_EQ(n, 1);
+  // The plan runs on a worker (the default): step on until it landed.
+  for (int i = 0; i < 2000 && out[0].plan_pending; ++i) {
+    ASSERT_EQ(dc_step(x.c, 1.0 / 30, &tracked, 1), DC_OK) << x.error();
+    ASSERT_EQ(dc_step_results(x.c, &out, &n), DC_OK);
+  }
   ASSERT_TRUE(out[0].plan_status == 0 || out[0].plan_status == 1) << "plan status " << out[0].plan_status;
   EXPECT_GT(out[0].viewpoint.y, box.hi[1]) << "the shot is beyond the wall";
   std::vector<dc_vec3> samples(400);
