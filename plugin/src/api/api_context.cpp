@@ -1,6 +1,8 @@
 // Version, context lifetime and error reporting.
 #include "api/firewall.hpp"
 
+#include <cstring>
+
 static_assert(static_cast<int>(dronecine::Status::Internal) == DC_ERROR_INTERNAL, "Status mirrors dc_status");
 static_assert(static_cast<int>(dronecine::Status::Capacity) == DC_ERROR_CAPACITY, "Status mirrors dc_status");
 static_assert(static_cast<int>(dronecine::Status::BadFormat) == DC_ERROR_BAD_FORMAT, "Status mirrors dc_status");
@@ -10,7 +12,12 @@ extern "C" {
 DC_API int32_t dc_abi_version(void) { return DC_ABI_VERSION; }
 DC_API const char* dc_version_string(void) { return "0.1.0"; }
 
-DC_API const char* dc_status_name(dc_status s) {
+DC_API const char* dc_status_name(dc_status status) {
+  // Callers pass any int32 (-1 from C, a cast from C#): read it as the int it is, since
+  // loading an out-of-range value as the enum is undefined behaviour in C++.
+  int32_t s = 0;
+  static_assert(sizeof status == sizeof s, "dc_status is 32-bit");
+  std::memcpy(&s, &status, sizeof s);
   switch (s) {
     case DC_OK: return "DC_OK";
     case DC_ERROR_NULL_ARGUMENT: return "DC_ERROR_NULL_ARGUMENT";

@@ -120,6 +120,8 @@ DC_API dc_status dc_drone_add(dc_context* ctx, const dc_drone_settings* settings
     spec.radius = settings->radius;
     spec.limits.max_speed = settings->max_speed;
     spec.limits.max_acceleration = settings->max_acceleration;
+    if (settings->role != DC_ROLE_MASTER && settings->role != DC_ROLE_SLAVE)
+      fail(Status::InvalidArgument, "settings->role must be DC_ROLE_MASTER (0) or DC_ROLE_SLAVE (1), got ", settings->role);
     spec.role = static_cast<director::Role>(settings->role);
     require_settings(&settings->control, "settings->control");
     spec.control = to_controller_settings(settings->control);

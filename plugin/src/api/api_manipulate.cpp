@@ -12,11 +12,19 @@ static_assert(static_cast<int>(manipulate::ControlSpace::ExternalA) == DC_REGION
 
 namespace {
 
+// Yaw is periodic; beyond this many radians a double no longer resolves a 1e-9 rad turn.
+constexpr double kMaxYaw = 1e6;
+
 geometry::DroneConfig to_config(const dc_manipulation_pose& p, const char* name) {
   geometry::DroneConfig q;
   q.position = to_vec(p.position, (std::string(name) + ".position").c_str());
   require_finite(p.yaw, (std::string(name) + ".yaw").c_str());
   require_finite(p.tilt, (std::string(name) + ".tilt").c_str());
+  // A gimbal cannot look past straight up or down; beyond that the manipulators' pitch
+  // arithmetic no longer describes a camera.
+  if (!(std::abs(p.tilt) <= geometry::kPi / 2))
+    fail(Status::InvalidArgument, name, ".tilt must be within [-pi/2, pi/2] radians, got ", p.tilt);
+  if (!(std::abs(p.yaw) <= kMaxYaw)) fail(Status::InvalidArgument, name, ".yaw must be within +-", kMaxYaw, " radians, got ", p.yaw);
   q.yaw = p.yaw;
   q.tilt = p.tilt;
   return q;

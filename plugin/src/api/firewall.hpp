@@ -8,6 +8,7 @@
 #include "api/context.hpp"
 #include "common/error.hpp"
 #include "geometry/types.hpp"
+#include "scene/reach.hpp"
 
 namespace dronecine::api {
 
@@ -49,9 +50,15 @@ inline void require_finite(double v, const char* name) {
   if (!std::isfinite(v)) fail(Status::InvalidArgument, name, " is not finite (", v, ")");
 }
 
+// Every vector a caller hands in (positions, velocities, directions): finite, and within
+// scene::kMaxCoordinate per component, the reach of the float geometry the scene queries use.
 inline geometry::Vec3 to_vec(const dc_vec3& v, const char* name) {
   if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)))
     fail(Status::InvalidArgument, name, " is not finite (", v.x, ", ", v.y, ", ", v.z, ")");
+  const double m = scene::kMaxCoordinate;
+  if (!(std::abs(v.x) <= m && std::abs(v.y) <= m && std::abs(v.z) <= m))
+    fail(Status::InvalidArgument, name, " (", v.x, ", ", v.y, ", ", v.z, ") has a component beyond +-", m,
+         " (metres or m/s): far outside any scene");
   return {v.x, v.y, v.z};
 }
 inline dc_vec3 from_vec(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }

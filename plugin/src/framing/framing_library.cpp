@@ -45,6 +45,8 @@ Framing read_framing(const json& f, size_t index) {
   if (out.target_count != 1 && out.target_count != 2)
     fail(Status::BadFormat, where.str(), ": unknown target count ", out.target_count, " (1 or 2)");
   if (out.target_count == 1) {
+    if (f.contains("subject") && !f["subject"].is_string())
+      fail(Status::BadFormat, where.str(), ": \"subject\" must be the string \"A\" or \"B\", got ", f["subject"].dump());
     const std::string subject = f.value("subject", std::string("A"));
     if (subject != "A" && subject != "B") fail(Status::BadFormat, where.str(), ": \"subject\" must be \"A\" or \"B\"");
     out.subject = subject == "A" ? 0 : 1;
@@ -74,6 +76,8 @@ FramingLibrary parse_framing_library(const std::string& text, const std::string&
   }
   if (!doc.is_object() || !doc.contains("framings") || !doc["framings"].is_array())
     fail(Status::BadFormat, "framing library ", origin, " needs a \"framings\" array");
+  if (doc.contains("version") && !doc["version"].is_number_integer())
+    fail(Status::BadFormat, "framing library ", origin, ": \"version\" must be the integer 1, got ", doc["version"].dump());
   if (doc.value("version", 1) != 1) fail(Status::BadFormat, "framing library ", origin, ": unsupported version ", doc["version"].dump());
   FramingLibrary lib;
   std::set<std::string> names;

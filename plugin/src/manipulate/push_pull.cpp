@@ -13,6 +13,15 @@ namespace {
 // A half-line shorter than this has no direction to push along.
 constexpr double kMinHalfLine = 1e-9;  // metres
 
+// t += step, false when the step no longer moves t (t so large that the step is below its
+// spacing): without this a walk along a far-away line never ends.
+bool advance(double& t, double step) {
+  const double next = t + step;
+  if (next == t || !std::isfinite(next)) return false;
+  t = next;
+  return true;
+}
+
 // Bounds of t inside the flight volume shrunk by the drone radius; empty when t1 < t0.
 Vec2 bounded_range(const scene::Scene& sc, const Clearances& c, const Vec3& o, const Vec3& u) {
   geometry::Aabb inner = sc.bounds();
@@ -31,7 +40,7 @@ std::optional<double> first_free(const scene::Scene& sc, std::span<const Vec3> t
   while (t >= range.x() && t <= range.y()) {
     const double f = free_margin(sc, targets, c, o + t * u);
     if (f >= 0) return t;
-    t += sign * std::max(-f, c.min_step);
+    if (!advance(t, sign * std::max(-f, c.min_step))) break;
   }
   return std::nullopt;
 }
@@ -66,7 +75,7 @@ std::vector<Vec2> free_segments(const scene::Scene& sc, std::span<const Vec3> ta
     const double f = free_margin(sc, targets, c, origin + t * dir);
     if (f < 0) {
       covered = false;
-      t += std::max(-f, c.min_step);
+      if (!advance(t, std::max(-f, c.min_step))) break;
       continue;
     }
     // 1-Lipschitz: every point within f of a free point is free. Two free points at most
@@ -79,7 +88,7 @@ std::vector<Vec2> free_segments(const scene::Scene& sc, std::span<const Vec3> ta
       out.emplace_back(t, reach);
     }
     covered = true;
-    t += std::max(f, c.min_step);
+    if (!advance(t, std::max(f, c.min_step))) break;
   }
   return out;
 }

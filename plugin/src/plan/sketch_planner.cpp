@@ -176,10 +176,13 @@ Path Planner::plan_sketch(const PlanInputs& in, const std::vector<Vec3>& sketch,
   for (size_t i = 0; i < sketch.size(); ++i)
     if (!geometry::finite(sketch[i])) fail(Status::InvalidArgument, "sketch point ", i, " is not finite");
   if (polyline_length(sketch) < 1e-9) fail(Status::Degenerate, "sketch has zero length (all points coincide)");
+  // The size check comes before resampling: a far-away point must not allocate first.
+  const double resampled = polyline_length(sketch) / req.resample_step + static_cast<double>(sketch.size()) + 1;
+  if ((static_cast<double>(in.map.node_count()) + 2) * resampled > static_cast<double>(kMaxVirtualNodes))
+    fail(Status::InvalidArgument, "sketch of length ", polyline_length(sketch), " m resampled every ", req.resample_step,
+         " m gives ~", resampled, " points, too long for ", in.map.node_count(),
+         " roadmap nodes: shorten the sketch or raise resample_step");
   auto s = resample_sketch(sketch, req.resample_step);
-  if ((static_cast<int64_t>(in.map.node_count()) + 2) * static_cast<int64_t>(s.size()) > kMaxVirtualNodes)
-    fail(Status::InvalidArgument, "sketch resampled to ", s.size(), " points is too long for ", in.map.node_count(),
-         " roadmap nodes: raise resample_step (", req.resample_step, " m)");
   return SketchSearch(*this, in, std::move(s), req).run();
 }
 

@@ -83,16 +83,36 @@ void check_header(const Header& h, const std::string& path, uint64_t scene_hash,
          " payload bytes, file has ", payload);
 }
 
-std::vector<Sphere> parse_spheres(const std::string& buf, size_t& at, uint32_t n, const std::string& path) {
+// The checksum guards against corruption, not against a foreign file: every sphere must be
+// one the builder could have made for these settings and bounds.
+constexpr double kRadiusTolerance = 1e-9;  // relative; radii are stored bit-exact
+
+std::vector<Sphere> parse_spheres(const std::string& buf, size_t& at, uint32_t n, const std::string& path,
+                                  const BuildParams& params, const geometry::Aabb& bounds) {
   std::vector<Sphere> spheres(n);
-  for (auto& s : spheres) {
+  for (uint32_t i = 0; i < n; ++i) {
     double v[4];
     for (double& x : v) x = take<double>(buf, at, path);
+    Sphere& s = spheres[i];
     s = {Vec3(v[0], v[1], v[2]), v[3]};
     if (!(geometry::finite(s.centre) && std::isfinite(s.radius) && s.radius > 0))
       fail(Status::BadFormat, "roadmap cache '", path, "' holds an invalid sphere");
+    if (!(s.radius <= params.max_sphere_radius * (1 + kRadiusTolerance)))
+      fail(Status::BadFormat, "roadmap cache '", path, "': sphere ", i, " has radius ", s.radius,
+           " m, above max_sphere_radius ", params.max_sphere_radius, " m");
+    if (!bounds.contains(s.centre))
+      fail(Status::BadFormat, "roadmap cache '", path, "': sphere ", i, " centre (", s.centre.x(), ", ", s.centre.y(),
+           ", ", s.centre.z(), ") is outside the scene bounds");
   }
   return spheres;
+}
+
+void check_visibility(const std::string& buf, size_t at, uint32_t n, const std::string& path) {
+  const auto* vis = reinterpret_cast<const unsigned char*>(buf.data() + at);
+  for (uint32_t a = 0; a < n; ++a)
+    for (uint32_t b = a + 1; b < n; ++b)
+      if (vis[static_cast<size_t>(a) * n + b] != vis[static_cast<size_t>(b) * n + a])
+        fail(Status::BadFormat, "roadmap cache '", path, "': visibility of spheres ", a, " and ", b, " is not symmetric");
 }
 
 }  // namespace
@@ -133,10 +153,11 @@ Roadmap load_roadmap(const std::string& path, uint64_t scene_hash, const BuildPa
   const auto n = take<uint32_t>(buf, at, path);
   if (n == 0 || n > static_cast<uint32_t>(params.max_spheres))
     fail(Status::BadFormat, "roadmap cache '", path, "' has ", n, " spheres");
-  auto spheres = parse_spheres(buf, at, n, path);
+  auto spheres = parse_spheres(buf, at, n, path, params, bounds);
   const size_t vis_bytes = static_cast<size_t>(n) * n;
   if (buf.size() - at != vis_bytes)
     fail(Status::BadFormat, "roadmap cache '", path, "' has ", buf.size() - at, " visibility bytes, expected ", vis_bytes);
+  check_visibility(buf, at, n, path);
   std::vector<uint8_t> vis(buf.begin() + static_cast<std::ptrdiff_t>(at), buf.end());
   return Roadmap(params, scene_hash, bounds, std::move(spheres), std::move(vis));
 }
@@ -144,6 +165,8 @@ Roadmap load_roadmap(const std::string& path, uint64_t scene_hash, const BuildPa
 CachedBuild load_or_build(const scene::Scene& scene, const BuildParams& params, const std::string& path,
                           const ProgressFn& progress) {
   check_params(params);
+  if (!path.empty() && std::filesystem::is_directory(path))
+    fail(Status::Io, "roadmap cache path '", path, "' is a directory: give a file name");
   CachedBuild out;
   std::string reason;
   if (!path.empty() && std::filesystem::exists(path)) {

@@ -13,9 +13,14 @@ SphereGrid::SphereGrid(const geometry::Aabb& bounds, double cell) : origin_(boun
 
 void SphereGrid::cell_range(const Vec3& lo, const Vec3& hi, int* a, int* b) const {
   // Clamping keeps points outside the bounds mapped to border cells instead of failing.
+  // The clamp happens in double: a huge or NaN coordinate must not reach the int conversion.
+  const auto cell_of = [&](double v, int i) {
+    const double c = std::floor((v - origin_[i]) / cell_);
+    return c >= 0 ? (c < dims_[i] - 1 ? static_cast<int>(c) : dims_[i] - 1) : 0;
+  };
   for (int i = 0; i < 3; ++i) {
-    a[i] = std::clamp(static_cast<int>(std::floor((lo[i] - origin_[i]) / cell_)), 0, dims_[i] - 1);
-    b[i] = std::clamp(static_cast<int>(std::floor((hi[i] - origin_[i]) / cell_)), 0, dims_[i] - 1);
+    a[i] = cell_of(lo[i], i);
+    b[i] = cell_of(hi[i], i);
   }
 }
 

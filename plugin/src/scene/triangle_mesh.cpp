@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "scene/reach.hpp"
 #include "common/hash.hpp"
 
 namespace dronecine::scene {
@@ -18,6 +19,17 @@ Vec3 import_point(const Vec3& p, const MeshImport& import) {
   Vec3 q = import.up == UpAxis::Y ? Vec3(p.x(), -p.z(), p.y()) : p;
   return q * import.scale;
 }
+
+namespace {
+
+Vec3 within_reach(const Vec3& q, const char* where, size_t index) {
+  if (!(q.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+    fail(Status::BadScene, where, " vertex ", index, " at (", q.x(), ", ", q.y(), ", ", q.z(),
+         ") is farther than ", kMaxCoordinate, " m from the origin (after scale)");
+  return q;
+}
+
+}  // namespace
 
 geometry::Aabb TriangleMesh::bounds() const {
   geometry::Aabb b;
@@ -76,7 +88,7 @@ TriangleMesh mesh_from_arrays(const double* xyz, int32_t vertex_count, const int
   for (int32_t i = 0; i < vertex_count; ++i) {
     Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
     if (!geometry::finite(p)) fail(Status::BadScene, "vertex ", i, " is not finite (NaN or infinity)");
-    mesh.vertices.push_back(import_point(p, import));
+    mesh.vertices.push_back(within_reach(import_point(p, import), "mesh", static_cast<size_t>(i)));
   }
   mesh.triangles.reserve(triangle_count);
   for (int32_t t = 0; t < triangle_count; ++t) {
@@ -113,7 +125,7 @@ TriangleMesh load_mesh_file(const std::string& path, const MeshImport& import) {
       Vec3 p(am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z);
       if (!geometry::finite(p))
         fail(Status::BadScene, "scene file '", path, "': mesh ", m, " vertex ", v, " is not finite");
-      mesh.vertices.push_back(import_point(p, import));
+      mesh.vertices.push_back(within_reach(import_point(p, import), "scene file", v));
     }
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];

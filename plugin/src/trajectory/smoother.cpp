@@ -94,11 +94,12 @@ Problem build_problem(const KeyMatrix& keys, int n, const std::vector<Portal>& p
   p.A = Eigen::MatrixXd::Zero(2 * m, 2 * m);
   p.b = Eigen::VectorXd::Zero(2 * m);
   for (int a = 0; a < 3; ++a) {
-    const auto Ea = E.middleRows(a * rows, rows);
     const Eigen::VectorXd qa = Q * base.col(a);
+    p.c += base.col(a).dot(qa);
+    if (m == 0) continue;  // no free key point: E has no columns, and a block of it no data
+    const auto Ea = E.middleRows(a * rows, rows);
     p.A.noalias() += Ea.transpose() * Q * Ea;
     p.b.noalias() += Ea.transpose() * qa;
-    p.c += base.col(a).dot(qa);
   }
   p.A = 0.5 * (p.A + p.A.transpose()).eval();
   p.z0 = Eigen::VectorXd::Zero(2 * m);
