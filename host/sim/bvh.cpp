@@ -50,6 +50,11 @@ int channel_code(const std::string& c, const Tokens& tk) {
   tk.error("unknown channel '" + c + "'");
 }
 
+// A day of capture at 120 Hz; a count beyond it is a forged or broken file.
+constexpr int kMaxFrames = 10'000'000;
+// 10 kHz to one frame a minute: the range motion capture systems record at.
+constexpr double kMinFrameTime = 1e-4, kMaxFrameTime = 60;
+
 }  // namespace
 
 BvhClip BvhClip::load(const std::string& path, double scale) {
@@ -75,8 +80,10 @@ BvhClip BvhClip::load(const std::string& path, double scale) {
     for (int a = 0; a < 3; ++a) j.offset[a] = tk.number();
     std::string t = tk.next();
     if (t == "CHANNELS") {
-      const int n = static_cast<int>(tk.number());
-      if (n < 0 || n > 6) tk.error("joint '" + j.name + "' has " + std::to_string(n) + " channels");
+      const double channels = tk.number();
+      if (!(channels >= 0 && channels <= 6 && channels == std::floor(channels)))
+        tk.error("joint '" + j.name + "' has " + std::to_string(channels) + " channels (0 to 6)");
+      const int n = static_cast<int>(channels);
       j.first_channel = clip.channel_count_;
       for (int c = 0; c < n; ++c) j.channels.push_back(channel_code(tk.next(), tk));
       clip.channel_count_ += n;
@@ -86,22 +93,30 @@ BvhClip BvhClip::load(const std::string& path, double scale) {
     stack.push_back(static_cast<int>(clip.joints_.size()) - 1);
     // Close finished joints, then find the next joint or the motion section.
     while (t == "}") {
+      if (stack.empty()) tk.error("a '}' with no joint open in the hierarchy");
       stack.pop_back();
       t = tk.next();
     }
     if (t == "MOTION") break;
+    if (stack.empty()) tk.error("'" + t + "' after the ROOT joint closed (one ROOT per file)");
     if (t != "JOINT" && t != "End") tk.error("unexpected '" + t + "' in the hierarchy");
     word = t;
   }
   if (!stack.empty()) tk.error("unbalanced braces in the hierarchy");
   tk.expect("Frames:");
-  clip.frames_ = static_cast<int>(tk.number());
+  const double frames = tk.number();
+  // Checked before the motion table is allocated: a forged count must not allocate first.
+  if (!(frames >= 1 && frames <= kMaxFrames && frames == std::floor(frames)))
+    tk.error("Frames: must be a whole number in 1.." + std::to_string(kMaxFrames) + ", got " + std::to_string(frames));
+  clip.frames_ = static_cast<int>(frames);
   tk.expect("Frame");
   tk.expect("Time:");
   clip.frame_time_ = tk.number();
-  if (clip.frames_ < 1 || !(clip.frame_time_ > 0)) tk.error("needs at least one frame and a positive frame time");
-  clip.motion_.resize(static_cast<size_t>(clip.frames_) * static_cast<size_t>(clip.channel_count_));
-  for (double& v : clip.motion_) v = tk.number();
+  if (!(clip.frame_time_ >= kMinFrameTime && clip.frame_time_ <= kMaxFrameTime))
+    tk.error("Frame Time: must be in [" + std::to_string(kMinFrameTime) + ", " + std::to_string(kMaxFrameTime) + "] s");
+  // Grown as numbers arrive, so memory follows the file's size, not its claimed frame count.
+  const size_t values = static_cast<size_t>(clip.frames_) * static_cast<size_t>(clip.channel_count_);
+  for (size_t k = 0; k < values; ++k) clip.motion_.push_back(tk.number());
   return clip;
 }
 
@@ -138,8 +153,8 @@ Eigen::Vector3d BvhClip::sample(int joint, double t, bool loop) const {
   const double d = duration();
   if (d <= 0) return position(joint, 0);
   t = loop ? t - d * std::floor(t / d) : std::clamp(t, 0.0, d);
-  const double f = t / frame_time_;
-  const int i = std::min(static_cast<int>(f), frames_ - 1);
+  const double f = std::min(t / frame_time_, static_cast<double>(frames_ - 1));
+  const int i = static_cast<int>(f);
   const double w = f - i;
   return (1 - w) * position(joint, i) + w * position(joint, std::min(i + 1, frames_ - 1));
 }

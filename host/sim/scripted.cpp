@@ -136,7 +136,7 @@ ScriptedObstacle ScriptedObstacle::from_json(const nlohmann::json& j) {
     const Vec3 h = vec3_of(j.at("half_extents"), "\"half_extents\"");
     o.shape.half_extents = {h.x(), h.y(), h.z()};
   }
-  o.shape.yaw = j.value("yaw", 0.0);
+  o.shape.yaw = j.value("yaw_deg", 0.0) * 3.14159265358979323846 / 180;  // user files use degrees
   return o;
 }
 
