@@ -281,7 +281,7 @@ const Register reg{{"fly", "Fly real AR.Drone 2.0s (or loopback emulators) throu
                       app.add_option("scenario", o->scenario, "scenario JSON file (its scene bounds are the geofence)")->required();
                       app.add_option("--drones", o->drones, "AR.Drone IPs, comma separated");
                       app.add_flag("--emulate", o->emulate, "fly loopback emulators instead of drones");
-                      app.add_option("--count", o->count, "emulated drones (default: the scenario's drones, or 1)");
+                      app.add_option("--count", o->count, "emulated drones (default: the scenario's drones, or 1)")->check(CLI::Range(1, 64));
                       app.add_flag("--first-order-airframe", o->first_order,
                                    "emulated drones fly the emulator's own first-order airframe instead of the simulator's quadrotor");
                       app.add_option("--tracker", o->tracker, "udp://[HOST:]PORT or replay:FILE (.csv, .bvh)");

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "plan_explain.hpp"
 #include "roadmap_host.hpp"
 
 namespace host {
@@ -18,8 +19,9 @@ std::vector<dc_vec3> parse_sketch(const std::string& text) {
   return pts;
 }
 
-void print_result(const dc_plan_result& r) {
-  std::printf("status      %s\n", dc_plan_status_name(r.status));
+void print_result(const Context& ctx, const dc_plan_result& r, const dc_vec3& start, const dc_vec3& goal, double radius) {
+  const dc_vec3& where = r.status == DC_PLAN_INVALID_GOAL ? goal : start;
+  std::printf("status      %s\n", explain_plan_status(ctx, r.status, where, radius).c_str());
   std::printf("points      %d, length %.2f m, cost %.4f, expansions %d\n", r.point_count, r.length, r.cost, r.expansions);
   for (int32_t i = 0; i < r.point_count; ++i)
     std::printf("  %3d  %8.3f %8.3f %8.3f  node %6d  portal r %.2f%s\n", i, r.points[i].x, r.points[i].y, r.points[i].z,
@@ -55,7 +57,10 @@ int run(const PlanOptions& o) {
     req.occlusion_weight = o.weight;
     ctx.check(dc_plan_framing(ctx.get(), &req, &r), "dc_plan_framing");
   }
-  print_result(r);
+  dc_vec3 start{}, goal{};
+  if (sketch.empty()) start = parse_vec3(o.start, "--start"), goal = parse_vec3(o.goal, "--goal");
+  else start = sketch.front(), goal = sketch.back();
+  print_result(ctx, r, start, goal, o.roadmap.drone_radius);
   if (!o.svg.empty()) {
     Svg svg = roadmap_top_view(ctx, false);
     if (!sketch.empty()) svg.polyline(xy_of(sketch.data(), static_cast<int32_t>(sketch.size())), "stroke='red' stroke-width='2'");

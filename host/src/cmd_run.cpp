@@ -18,29 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Stat {
-  double mean = 0, max = 0, median = 0;
-  int n = 0;
-};
-Stat stat_of(std::vector<double> v) {
-  Stat s;
-  s.n = static_cast<int>(v.size());
-  if (v.empty()) return s;
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-  s.max = *std::max_element(v.begin(), v.end());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  s.median = v[v.size() / 2];
-  return s;
-}
-nlohmann::json json_of(const Stat& s) { return {{"mean", s.mean}, {"median", s.median}, {"max", s.max}, {"samples", s.n}}; }
-
-const char* mode_name(int m) {
-  switch (m) {
-    case DC_MODE_FRAMING: return "framing";
-    case DC_MODE_SKETCH: return "sketch";
-    case DC_MODE_MANUAL: return "manual";
-    default: return "idle";
-  }
+nlohmann::json json_of(const StreamStat& st) {
+  const Stat s = st.stat();
+  return {{"mean", s.mean}, {"median", s.median}, {"max", s.max}, {"samples", s.n}};
 }
 
 std::string framing_name(const Context& ctx, int index) {
@@ -54,38 +34,20 @@ std::string framing_name(const Context& ctx, int index) {
   return info.name;
 }
 
-void write_csv(const RunDrone& d, const std::string& file) {
-  std::ofstream out(file);
-  if (!out) throw HostError("cannot write " + file);
-  out << "t,x,y,z,vx,vy,vz,yaw,tilt,goal_x,goal_y,goal_z,mode,role,framing,plan_status,replanned,tracking_error,"
-         "clearance,err_position,err_size,err_view,targets_visible,cmd_roll,cmd_pitch,cmd_vz,cmd_yaw_rate\n";
-  char line[640];
-  for (const auto& s : d.samples) {
-    std::snprintf(line, sizeof line,
-                  "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%.4f,%s,%s,%d,%d,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.4f,%.4f\n",
-                  s.t, s.state.position.x, s.state.position.y, s.state.position.z, s.state.velocity.x, s.state.velocity.y,
-                  s.state.velocity.z, s.state.yaw, s.gimbal_tilt, s.out.goal.x, s.out.goal.y, s.out.goal.z,
-                  mode_name(s.out.mode), s.out.role == DC_ROLE_MASTER ? "master" : "slave", s.out.framing,
-                  s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.size,
-                  s.framing.view_angle, s.targets_visible, s.out.command.roll, s.out.command.pitch,
-                  s.out.command.vertical_speed, s.out.command.yaw_rate);
-    out << line;
-  }
-}
-
 void write_topview(const Context& ctx, ScenarioRun& run, const std::string& file) {
   Svg svg = roadmap_top_view(ctx, false);
   for (const auto& t : run.targets()) {
-    svg.polyline(xy_of(t.path.data(), static_cast<int32_t>(t.path.size())), "stroke='#2a9d4b' stroke-width='3'");
-    if (!t.path.empty()) svg.text(t.path.front().x, t.path.front().y, t.name, "font-size='14' fill='#2a9d4b'");
+    const auto& path = t.path.items();
+    svg.polyline(xy_of(path.data(), static_cast<int32_t>(path.size())), "stroke='#2a9d4b' stroke-width='3'");
+    if (!path.empty()) svg.text(path.front().x, path.front().y, t.name, "font-size='14' fill='#2a9d4b'");
   }
   for (const auto& d : run.drones()) {
     for (const auto& p : d.paths)
       svg.polyline(xy_of(p.data(), static_cast<int32_t>(p.size())), "stroke='#3060d0' stroke-width='1.5' stroke-dasharray='4,3'");
     for (const auto& c : d.curves)
       svg.polyline(xy_of(c.data(), static_cast<int32_t>(c.size())), "stroke='#f08020' stroke-width='2'");
-    std::vector<dc_vec3> flown;
-    for (const auto& s : d.samples) flown.push_back(s.state.position);
+    std::vector<dc_vec3> flown = d.samples.flown.items();
+    if (!d.samples.empty()) flown.push_back(d.samples.back().state.position);
     svg.polyline(xy_of(flown.data(), static_cast<int32_t>(flown.size())), "stroke='#111' stroke-width='1.5'");
     if (!flown.empty()) {
       svg.circle(flown.front().x, flown.front().y, 0.2, "fill='#111'");
@@ -101,12 +63,11 @@ void write_topview(const Context& ctx, ScenarioRun& run, const std::string& file
 void write_plots(const ScenarioRun& run, std::vector<RunDrone>& drones, const std::string& dir) {
   for (const auto& d : drones) {
     Series pos{"screen position", "#d04040", {}, {}}, size{"size", "#3060d0", {}, {}}, view{"view angle", "#2a9d4b", {}, {}};
-    for (const auto& s : d.samples)
-      if (s.framed) {
-        pos.x.push_back(s.t); pos.y.push_back(s.framing.position);
-        size.x.push_back(s.t); size.y.push_back(s.framing.size);
-        view.x.push_back(s.t); view.y.push_back(s.framing.view_angle);
-      }
+    for (const auto& s : d.samples.plot.items()) {
+      pos.x.push_back(s.t); pos.y.push_back(s.position);
+      size.x.push_back(s.t); size.y.push_back(s.size);
+      view.x.push_back(s.t); view.y.push_back(s.view_angle);
+    }
     if (pos.x.empty()) continue;
     write_line_plot((fs::path(dir) / (d.name + "_framing_error.svg")).string(),
                     "Framing error of " + d.name + " (0: as requested, 2: opposite)", "time (s)", "distance",
@@ -167,6 +128,8 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   fs::create_directories(out_dir);
   Context ctx;
   ScenarioRun run(ctx, sc, quiet);
+  // Streamed as the run goes: an hour-long run never holds its samples.
+  for (auto& d : run.drones()) d.samples.stream_csv((fs::path(out_dir) / (d.name + "_trajectory.csv")).string());
   const int w = sc.doc.value("shot_width", 640), h = sc.doc.value("shot_height", 360);
   std::printf("dronecine %s: scenario '%s'\n", dc_version_string(), sc.doc.value("name", scenario_path).c_str());
   std::printf("  roadmap    %s (%.0f ms)\n", run.roadmap_summary().c_str(), run.roadmap_ms());
@@ -203,42 +166,24 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
                             {"soft_conflicts_now", cs.soft_conflicts}};
   nlohmann::json drones = nlohmann::json::array();
   for (auto& d : run.drones()) {
-    std::vector<double> ep, es, ev, track, plan_ms, smooth_ms;
-    double min_clear = INFINITY;
-    int plans = 0, framed = 0, visible_all = 0, hard = 0;
-    for (const auto& s : d.samples) {
-      if (s.framed) {
-        ep.push_back(s.framing.position);
-        es.push_back(s.framing.size);
-        ev.push_back(s.framing.view_angle);
-        ++framed;
-        visible_all += s.targets_visible == s.out.framed_count;
-      }
-      if (s.tracking_error >= 0) track.push_back(s.tracking_error);
-      if (s.out.replanned) {
-        ++plans;
-        plan_ms.push_back(s.out.planning_ms);
-        smooth_ms.push_back(s.out.smoothing_ms);
-      }
-      hard += s.out.hard_conflicts > 0;
-      min_clear = std::min(min_clear, s.clearance);
-    }
+    const SampleLog& log = d.samples;
     const std::string csv = (fs::path(out_dir) / (d.name + "_trajectory.csv")).string();
-    write_csv(d, csv);
-    const Stat trk = stat_of(track);
+    const Stat trk = log.track.stat();
+    const double min_clear = log.min_clearance;
     drones.push_back({{"name", d.name},
                       {"csv", csv},
-                      {"plans", plans},
-                      {"planning_ms", json_of(stat_of(plan_ms))},
-                      {"smoothing_ms", json_of(stat_of(smooth_ms))},
-                      {"tracking_error_m", json_of(trk)},
+                      {"plans", log.plans},
+                      {"planning_ms", json_of(log.plan_ms)},
+                      {"smoothing_ms", json_of(log.smooth_ms)},
+                      {"tracking_error_m", json_of(log.track)},
                       {"min_clearance_m", std::isfinite(min_clear) ? min_clear : -1.0},
-                      {"framing_error", {{"position", json_of(stat_of(ep))}, {"size", json_of(stat_of(es))}, {"view_angle", json_of(stat_of(ev))}}},
-                      {"framed_fraction_all_targets_visible", framed ? static_cast<double>(visible_all) / framed : 0.0},
-                      {"steps_with_hard_conflicts", hard},
+                      {"framing_error", {{"position", json_of(log.err_position)}, {"size", json_of(log.err_size)}, {"view_angle", json_of(log.err_view)}}},
+                      {"framed_fraction_all_targets_visible", log.framed ? static_cast<double>(log.visible_all) / log.framed : 0.0},
+                      {"steps_with_hard_conflicts", log.hard},
                       {"final_mode", mode_name(d.samples.empty() ? 0 : d.samples.back().out.mode)}});
     std::printf("  drone      %-8s %3d plans, tracking %.3f m mean / %.3f m max, min clearance %.2f m, framing err %.3f/%.3f/%.3f\n",
-                d.name.c_str(), plans, trk.mean, trk.max, min_clear, stat_of(ep).mean, stat_of(es).mean, stat_of(ev).mean);
+                d.name.c_str(), log.plans, trk.mean, trk.max, min_clear, log.err_position.stat().mean, log.err_size.stat().mean,
+                log.err_view.stat().mean);
   }
   report["drones"] = drones;
   report["shots"] = shots;

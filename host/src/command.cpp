@@ -1,5 +1,7 @@
 #include "command.hpp"
 
+#include "scene_probe.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -66,6 +68,7 @@ void load_scene(const Context& ctx, const std::string& path, int up_axis) {
     up_axis = (ext == "gltf" || ext == "glb" || ext == "fbx") ? DC_UP_Y : DC_UP_Z;
   }
   s.up_axis = up_axis;
+  probe_scene_file(path, s);
   ctx.check(dc_scene_load_file(ctx.get(), path.c_str(), &s), "loading scene '" + path + "'");
 }
 

@@ -13,7 +13,15 @@
 
 namespace host {
 
-// A host failure with a sentence for the user; main prints it and exits 1.
+// The host's exit codes (shown by --help; docs/host.md).
+constexpr int kExitOk = 0;        // done
+constexpr int kExitFailed = 1;    // bad input (scenario, scene, option value) or a failed run, with a sentence
+constexpr int kExitUsage = 2;     // the command line itself is wrong (unknown option, missing argument)
+constexpr int kExitInternal = 3;  // an unexpected error: a bug, please report it with the command
+constexpr const char* kExitCodes =
+    "Exit codes: 0 done; 1 bad input or failed run (the message says what); 2 bad command line; 3 internal error.";
+
+// A host failure with a sentence for the user; main prints it and exits kExitFailed.
 struct HostError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

@@ -1,5 +1,7 @@
 #include "roadmap_host.hpp"
 
+#include "scene_probe.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -56,6 +58,7 @@ void prepare_roadmap(const Context& ctx, const RoadmapOptions& o) {
   s.up_axis = (ext == "gltf" || ext == "glb" || ext == "fbx") ? DC_UP_Y : DC_UP_Z;
   s.has_floor = 1;
   s.floor_z = o.floor_z;
+  probe_scene_file(o.scene, s);
   ctx.check(dc_scene_load_file(ctx.get(), o.scene.c_str(), &s), "loading scene '" + o.scene + "'");
   dc_roadmap_settings rs = dc_default_roadmap_settings();
   rs.seed = o.seed;

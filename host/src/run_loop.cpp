@@ -1,6 +1,9 @@
 #include "run_loop.hpp"
 
+#include "plan_explain.hpp"
 #include "roadmap_host.hpp"
+#include "scenario_keys.hpp"
+#include "start_checks.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -58,11 +61,13 @@ int find_target(const std::vector<RunTarget>& targets, const std::string& name) 
 ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, bool simulate)
     : ctx_(ctx), sc_(sc), simulate_(simulate) {
   const auto& d = sc.doc;
+  validate_scenario(d, sc.path);  // after this, every key has its documented type and range
   dt_ = num(d, "dt", 1.0 / 30, "scenario");
   duration_ = num(d, "duration", 20.0, "scenario");
   if (!(dt_ > 0 && dt_ <= 0.2)) throw HostError("scenario \"dt\" must be in (0, 0.2] s");
   if (!(duration_ > 0 && duration_ <= 3600)) throw HostError("scenario \"duration\" must be in (0, 3600] s");
   load_scenario_scene(ctx, sc);
+  check_starts_static(ctx, d, sc.path);
   dc_scene_info info{};
   info.size = sizeof info;
   ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
@@ -117,7 +122,6 @@ void ScenarioRun::load_obstacles() {
   for (const auto& j0 : sc_.doc.value("obstacles", nlohmann::json::array())) {
     nlohmann::json j = j0;
     if (!j.contains("waypoints") && j.contains("centre")) j["waypoints"] = {{{"p", j["centre"]}, {"t", 0}}};
-    if (j.contains("kind") && !j.contains("shape")) j["shape"] = j["kind"];
     try {
       auto o = sim::ScriptedObstacle::from_json(j);
       dc_obstacle_desc desc = o.shape;
@@ -125,6 +129,7 @@ void ScenarioRun::load_obstacles() {
       dc_obstacle_id id;
       ctx_.check(dc_obstacle_add(ctx_.get(), &desc, &id), "adding obstacle " + std::to_string(obstacles_.size()));
       obstacles_.push_back({id, std::move(o)});
+      check_starts_obstacle(ctx_, sc_.doc, sc_.path, static_cast<int>(obstacles_.size()) - 1);
     } catch (const std::invalid_argument& e) {
       throw HostError("obstacle " + std::to_string(obstacles_.size()) + ": " + e.what());
     }
@@ -231,7 +236,8 @@ void ScenarioRun::move_world(double t) {
     const Eigen::Vector3d p = tg.track.position(t), v = tg.track.velocity(t);
     if (std::hypot(v.x(), v.y()) > 0.2) tg.yaw = std::atan2(-v.x(), v.y());  // actors face where they walk
     ctx_.check(dc_target_set(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
-    if (tg.path.empty() || std::hypot(tg.path.back().x - p.x(), tg.path.back().y - p.y()) > 0.05) tg.path.push_back(v3(p));
+    if (tg.path.empty() || std::hypot(tg.path.items().back().x - p.x(), tg.path.items().back().y - p.y()) > 0.05)
+      tg.path.push(v3(p));
   }
   for (auto& [id, o] : obstacles_) ctx_.check(dc_obstacle_move(ctx_.get(), id, o.centre(t), o.shape.yaw), "moving an obstacle");
 }
@@ -241,7 +247,11 @@ std::vector<dc_drone_output> ScenarioRun::director_step(double dt) {
   for (auto& e : timeline_)
     if (!e.done && e.t <= t_ + 1e-9) {
       e.done = true;
-      fire(e.what);
+      try {
+        fire(e.what);
+      } catch (const HostError& err) {
+        throw HostError("timeline entry at t = " + std::to_string(e.t) + " s (" + e.what.dump() + "): " + err.what());
+      }
     }
   std::vector<dc_tracked_drone> tracked;
   for (const auto& d : drones_)
@@ -298,16 +308,24 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
   s.state = d.state;
   s.gimbal_tilt = d.gimbal_tilt;
   s.out = out;
+  if (out.replanned && out.plan_status != d.last_plan_status &&
+      (out.plan_status == DC_PLAN_INVALID_START || out.plan_status == DC_PLAN_INVALID_GOAL))
+    std::fprintf(stderr, "  drone %s at t = %.1f s: %s\n", d.name.c_str(), t_,
+                 explain_plan_status(ctx_, out.plan_status, out.plan_status == DC_PLAN_INVALID_GOAL ? out.viewpoint : d.state.position,
+                                     d.settings.radius).c_str());
+  if (out.replanned) d.last_plan_status = out.plan_status;
   if (out.replanned) {
     const dc_vec3* pts = nullptr;
     int32_t count = 0;
     ctx_.check(dc_drone_get_path(ctx_.get(), d.id, &pts, &count), "dc_drone_get_path");
     d.paths.emplace_back(pts, pts + count);
+    if (d.paths.size() > kDrawnPlans) d.paths.erase(d.paths.begin());
     std::vector<dc_vec3> curve(300);
     int32_t written = 0;
     ctx_.check(dc_drone_sample_trajectory(ctx_.get(), d.id, 300, curve.data(), &written), "dc_drone_sample_trajectory");
     curve.resize(written);
     d.curves.push_back(curve);
+    if (d.curves.size() > kDrawnPlans) d.curves.erase(d.curves.begin());
     d.curve = curve;
   }
   if (!d.curve.empty() && out.mode != DC_MODE_IDLE) s.tracking_error = polyline_distance(s.state.position, d.curve);
@@ -345,7 +363,7 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
     }
     dc_last_error(ctx_.get());  // a target at the eye is not worth failing the run for
   }
-  d.samples.push_back(s);
+  d.samples.add(s);
 }
 
 ShotCamera ScenarioRun::camera_of(int i, int width, int height) const {

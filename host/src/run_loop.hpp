@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "render.hpp"
+#include "sample_log.hpp"
 #include "scenario.hpp"
 #include "sim/quadrotor.hpp"
 #include "sim/scripted.hpp"
@@ -17,17 +18,9 @@ namespace host {
 
 namespace sim = dronecine::sim;
 
-struct Sample {  // one drone, one tick
-  double t = 0;
-  dc_drone_state state{};
-  double gimbal_tilt = 0;
-  dc_drone_output out{};
-  dc_framing_metrics framing{};  // actual against requested (zeros when not framing)
-  int framed = 0;                // 1 if `framing` is meaningful
-  int targets_visible = 0;       // framed targets on screen and unoccluded
-  double tracking_error = -1;    // m from the current smoothed trajectory (-1: none)
-  double clearance = 0;          // m to static geometry and obstacles
-};
+// Plans kept per drone for the top view: an hour of replanning drawn at once is unreadable
+// and would grow the run's memory without bound.
+constexpr size_t kDrawnPlans = 64;
 
 struct RunDrone {
   std::string name;
@@ -37,10 +30,11 @@ struct RunDrone {
   dc_drone_state state{};                     // the latest measured state (simulator or tracker)
   double gimbal_tilt = 0;
   bool tracked = true;                        // external drones: a pose arrived this tick
-  std::vector<Sample> samples;
-  std::vector<std::vector<dc_vec3>> paths;    // every planned polyline
-  std::vector<std::vector<dc_vec3>> curves;   // every smoothed trajectory (sampled)
+  SampleLog samples;                          // bounded: see sample_log.hpp
+  std::vector<std::vector<dc_vec3>> paths;    // the latest kDrawnPlans planned polylines
+  std::vector<std::vector<dc_vec3>> curves;   // the latest kDrawnPlans smoothed trajectories (sampled)
   std::vector<dc_vec3> curve;                 // the current one, for tracking error
+  int32_t last_plan_status = DC_PLAN_EXACT;   // failures are explained once per change
   std::vector<int> framed_targets;            // indices into RunTarget of the current request
   std::vector<dc_vec2> framed_screen;
 };
@@ -50,7 +44,7 @@ struct RunTarget {
   dc_target_id id{};
   sim::TargetTrack track;
   double yaw = 0;
-  std::vector<dc_vec3> path;  // sampled head positions
+  Thinned<dc_vec3> path;  // sampled head positions (thinned in long runs)
 };
 
 struct TimelineEvent {

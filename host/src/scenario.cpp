@@ -1,5 +1,7 @@
 #include "scenario.hpp"
 
+#include "scene_probe.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -44,6 +46,7 @@ void load_scenario_scene(const Context& ctx, const Scenario& sc) {
     if (s.contains("floor_z")) { set.has_floor = 1; set.floor_z = s["floor_z"].get<double>(); }
     if (s.contains("ceiling_z")) { set.has_ceiling = 1; set.ceiling_z = s["ceiling_z"].get<double>(); }
     set.bounds_margin = s.value("bounds_margin", 0.0);
+    probe_scene_file(file, set);
     ctx.check(dc_scene_load_file(ctx.get(), file.c_str(), &set), "loading scene '" + file + "'");
   } catch (const nlohmann::json::exception& e) {
     throw HostError("scenario '" + sc.path + "': bad \"scene\" entry: " + e.what());

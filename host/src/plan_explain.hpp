@@ -1,0 +1,14 @@
+#pragma once
+// What a failed plan means, in the user's words: "invalid start: (1, 2, 3) is inside
+// obstacle 0" instead of the bare status name.
+#include <string>
+
+#include "command.hpp"
+
+namespace host {
+
+// The status name, and for an invalid start or goal the reason found at `point` for a drone
+// of `radius`: outside the bounds, inside or too close to static geometry or obstacle k.
+std::string explain_plan_status(const Context& ctx, int32_t status, const dc_vec3& point, double radius);
+
+}  // namespace host

@@ -1,0 +1,89 @@
+#include "sample_log.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "command.hpp"
+
+namespace host {
+
+void StreamStat::add(double v) {
+  max_ = n_ == 0 ? v : std::max(max_, v);
+  ++n_;
+  sum_ += v;
+  sub_.push(v);
+}
+
+Stat StreamStat::stat() const {
+  Stat s;
+  s.n = n_;
+  if (n_ == 0) return s;
+  s.mean = sum_ / static_cast<double>(n_);
+  s.max = max_;
+  std::vector<double> v = sub_.items();
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  s.median = v[v.size() / 2];
+  return s;
+}
+
+const char* mode_name(int m) {
+  switch (m) {
+    case DC_MODE_FRAMING: return "framing";
+    case DC_MODE_SKETCH: return "sketch";
+    case DC_MODE_MANUAL: return "manual";
+    default: return "idle";
+  }
+}
+
+namespace {
+
+void write_row(std::ofstream& out, const Sample& s) {
+  char line[640];
+  std::snprintf(line, sizeof line,
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%.4f,%s,%s,%d,%d,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.4f,%.4f\n",
+                s.t, s.state.position.x, s.state.position.y, s.state.position.z, s.state.velocity.x, s.state.velocity.y,
+                s.state.velocity.z, s.state.yaw, s.gimbal_tilt, s.out.goal.x, s.out.goal.y, s.out.goal.z,
+                mode_name(s.out.mode), s.out.role == DC_ROLE_MASTER ? "master" : "slave", s.out.framing,
+                s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.size,
+                s.framing.view_angle, s.targets_visible, s.out.command.roll, s.out.command.pitch,
+                s.out.command.vertical_speed, s.out.command.yaw_rate);
+  out << line;
+}
+
+}  // namespace
+
+void SampleLog::stream_csv(const std::string& file) {
+  csv_ = std::make_unique<std::ofstream>(file);
+  if (!*csv_) throw HostError("cannot write " + file);
+  *csv_ << "t,x,y,z,vx,vy,vz,yaw,tilt,goal_x,goal_y,goal_z,mode,role,framing,plan_status,replanned,tracking_error,"
+           "clearance,err_position,err_size,err_view,targets_visible,cmd_roll,cmd_pitch,cmd_vz,cmd_yaw_rate\n";
+}
+
+void SampleLog::add(const Sample& s) {
+  ++count_;
+  last_ = s;
+  if (s.framed) {
+    err_position.add(s.framing.position);
+    err_size.add(s.framing.size);
+    err_view.add(s.framing.view_angle);
+    ++framed;
+    visible_all += s.targets_visible == s.out.framed_count;
+    plot.push({s.t, s.framing.position, s.framing.size, s.framing.view_angle});
+  }
+  if (s.tracking_error >= 0) track.add(s.tracking_error);
+  if (s.out.replanned) {
+    ++plans;
+    plan_ms.add(s.out.planning_ms);
+    smooth_ms.add(s.out.smoothing_ms);
+  }
+  hard += s.out.hard_conflicts > 0;
+  min_clearance = std::min(min_clearance, s.clearance);
+  flown.push(s.state.position);
+  if (csv_) {
+    write_row(*csv_, s);
+    if (!*csv_) throw HostError("writing the trajectory CSV failed (disk full?)");
+  }
+}
+
+}  // namespace host
