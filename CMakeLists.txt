@@ -14,6 +14,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(DC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(DC_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; implies DC_SANITIZE)" OFF)
 option(DC_BUILD_TESTS "Build the tests" ON)
 option(DC_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 option(DC_BUILD_CSHARP "Build the C# wrapper and its smoke tests (needs mcs and mono)" ON)
@@ -29,6 +30,15 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # One set of flags for every Eigen user (ours and FCL's): no -march=native by default.
 set(DC_WARNINGS -Wall -Wextra -Wpedantic)
+if(DC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DC_FUZZ needs clang (CC=clang CXX=clang++): libFuzzer is part of clang")
+  endif()
+  set(DC_SANITIZE ON)
+  # Coverage feedback in every library the harnesses reach; only fuzz_* link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=fuzzer-no-link)
+endif()
 if(DC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

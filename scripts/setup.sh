@@ -5,7 +5,8 @@ set -euo pipefail
 PKGS=(build-essential cmake ninja-build ccache pkg-config git
       libeigen3-dev libfcl-dev libembree-dev libassimp-dev coinor-libipopt-dev
       libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libstb-dev
-      mono-mcs mono-runtime libmono-system-core4.0-cil)
+      mono-mcs mono-runtime libmono-system-core4.0-cil
+      clang libclang-rt-14-dev)  # clang: the sanitizer + libFuzzer build (scripts/fuzz.sh)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

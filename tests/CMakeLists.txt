@@ -5,7 +5,8 @@ set(DC_SAMPLES_DIR ${CMAKE_SOURCE_DIR}/samples)
 file(GLOB DC_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${DC_TEST_DIRS})
   get_filename_component(name ${dir} NAME)
-  if(NOT IS_DIRECTORY ${dir} OR name STREQUAL "bench" OR name STREQUAL "install" OR name STREQUAL "support")
+  if(NOT IS_DIRECTORY ${dir} OR name STREQUAL "bench" OR name STREQUAL "install" OR name STREQUAL "support"
+     OR name STREQUAL "fuzz")
     continue()
   endif()
   file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
@@ -33,6 +34,7 @@ endforeach()
 if(DC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+add_subdirectory(fuzz)
 
 # The install test: install into a scratch prefix, then build samples/minimal.c against it
 # with find_package(dronecine), and run it.
