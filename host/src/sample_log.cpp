@@ -63,6 +63,7 @@ void SampleLog::stream_csv(const std::string& file) {
 void SampleLog::add(const Sample& s) {
   ++count_;
   last_ = s;
+  if (keep_history_) history_.push_back(s);
   if (s.framed) {
     err_position.add(s.framing.position);
     err_size.add(s.framing.size);

@@ -82,6 +82,9 @@ class SampleLog {
   void add(const Sample& s);
   // Streams one CSV row per sample to `file` from now on (the header is written here).
   void stream_csv(const std::string& file);
+  // Tests that check every tick keep every sample from now on (unbounded: not for long runs).
+  void keep_history() { keep_history_ = true; }
+  const std::vector<Sample>& history() const { return history_; }
 
   // The vector-like part the run loop and tests use.
   bool empty() const { return count_ == 0; }
@@ -98,6 +101,8 @@ class SampleLog {
   int64_t count_ = 0;
   Sample last_{};
   std::unique_ptr<std::ofstream> csv_;
+  bool keep_history_ = false;
+  std::vector<Sample> history_;
 };
 
 }  // namespace host

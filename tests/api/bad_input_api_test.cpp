@@ -66,9 +66,9 @@ std::string write_file(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-dc_manipulation dolly(dc_vec3 start, double tilt, double value) {
+dc_manipulation dolly(dc_vec3 start, double tilt, double value, int32_t kind = DC_MANIP_DOLLY) {
   dc_manipulation m = dc_default_manipulation();
-  m.kind = DC_MANIP_DOLLY;
+  m.kind = kind;
   m.target_count = 1;
   m.targets[0] = {7, 7, 1.7};
   m.start = {start, 0, tilt};
@@ -166,8 +166,12 @@ std::vector<Row> rows() {
        },
        DC_ERROR_BAD_SCENE, {"farther than"}},
       // Manipulation hangs and the unchecked pose.
-      {"forward_1e200", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, 1e200)); }, DC_OK, {}},
-      {"forward_minus_1e200", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, -1e200)); }, DC_OK, {}},
+      {"forward_1e200", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, 1e200, DC_MANIP_FORWARD)); }, DC_OK, {}},
+      {"forward_minus_1e200", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, -1e200, DC_MANIP_FORWARD)); }, DC_OK, {}},
+      {"up_1e200", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, 1e200, DC_MANIP_UP)); }, DC_OK, {}},
+      {"dolly_1e200", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, 1e200)); }, DC_OK, {}},
+      {"dolly_negative", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 0, -1e200)); }, DC_ERROR_INVALID_ARGUMENT,
+       {"dolly size ratio", "> 0"}},
       {"start_1e260", true, [](Ctx& x) { return manipulate(x, dolly({1e260, 2, 1.5}, 0, 1.2)); }, DC_ERROR_INVALID_ARGUMENT,
        {"m->start.position", "beyond"}},
       {"dolly_tilt_1e9", true, [](Ctx& x) { return manipulate(x, dolly({2, 2, 1.5}, 1e9, 1.2)); }, DC_ERROR_INVALID_ARGUMENT,
@@ -316,8 +320,8 @@ TEST_P(ApiBadInput, StatusMessageAndUsableContext) {
     for (const auto& w : r.words) EXPECT_NE(error.find(w), std::string::npos) << "missing '" << w << "' in: " << error;
   }
   // The context keeps working after the error.
-  int32_t n = -1;
-  EXPECT_EQ(dc_obstacle_count(x.c, &n), DC_OK) << dc_last_error(x.c);
+  dc_target_id t{};
+  EXPECT_EQ(dc_target_add(x.c, {1, 1, 1}, 0, &t), DC_OK) << dc_last_error(x.c);
   if (r.scene) {
     double d = -1;
     EXPECT_EQ(dc_scene_clearance(x.c, {2, 2, 1.5}, &d, nullptr), DC_OK) << dc_last_error(x.c);

@@ -183,7 +183,7 @@ std::vector<Row> rows() {
        "inspect " + write_file("truncated.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
                                                  "property float y\nproperty float z\nelement face 1\n"
                                                  "property list uchar int vertex_indices\nend_header\n" + std::string(2, '\0'))},
-      {"help_shows_defaults_and_exit_codes", {}, 0, {"Exit codes", "[out]"}, "run --help"},
+      {"help_shows_defaults_and_exit_codes", {}, 0, {"Exit codes", "TEXT=out"}, "run --help"},
   };
 }
 
@@ -201,7 +201,9 @@ TEST_P(HostBadInput, ExitCodeAndMessage) {
   const Outcome o = run_host(args);
   EXPECT_EQ(o.code, r.code) << args << "\n" << o.output;
   for (const auto& w : r.words) EXPECT_NE(o.output.find(w), std::string::npos) << "missing '" << w << "' in:\n" << o.output;
-  if (r.code != 0) EXPECT_EQ(o.output.find("unexpected error"), std::string::npos) << o.output;
+  if (r.code != 0) {
+    EXPECT_EQ(o.output.find("unexpected error"), std::string::npos) << o.output;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, HostBadInput, ::testing::ValuesIn(rows()),

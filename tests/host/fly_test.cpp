@@ -67,6 +67,7 @@ struct EmulatedFlight {
     // starts them, each on its own pair of loopback ports.
     std::vector<const hw::ArDroneEmulator*> raw;
     std::vector<hw::ArDroneLink*> lp;
+    for (auto& d : run.drones()) d.samples.keep_history();  // the checks below walk every tick
     for (int i = 0; i < static_cast<int>(run.drones().size()); ++i) {
       emulators.push_back(make_emulator(fence, i, first_order));
       links.push_back(std::make_unique<hw::ArDroneLink>(loopback_link(*emulators.back())));
@@ -169,7 +170,7 @@ void expect_clean_flight(EmulatedFlight& f) {
     // and it ends on an exact plan.
     int replans = 0, failed = 0;
     const bool master = d.settings.role == DC_ROLE_MASTER;
-    for (const auto& s : d.samples) {
+    for (const auto& s : d.samples.history()) {
       replans += s.out.replanned;
       if (master) {
         EXPECT_EQ(s.out.plan_status, DC_PLAN_EXACT) << "t=" << s.t << ": " << dc_plan_status_name(s.out.plan_status);

@@ -26,7 +26,9 @@ Scenario sample(const std::string& name, const std::string& tag) {
   return sc;
 }
 
+// Keeps every drone's every sample (the run itself keeps bounded summaries) and runs.
 void run_to_end(ScenarioRun& run) {
+  for (auto& d : run.drones()) d.samples.keep_history();
   while (!run.finished()) run.tick();
 }
 
@@ -36,7 +38,7 @@ struct Track {
 Track tracking(const RunDrone& d) {
   Track t;
   int n = 0;
-  for (const auto& s : d.samples)
+  for (const auto& s : d.samples.history())
     if (s.tracking_error >= 0) {
       t.mean += s.tracking_error;
       t.max = std::max(t.max, s.tracking_error);
@@ -78,7 +80,7 @@ TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterminist
   EXPECT_LT(t.mean, 0.1) << "mean distance to the trajectory";
   EXPECT_LT(t.max, 0.4) << "the paper's real drone stayed under 0.4 m";
   int framed = 0, visible = 0, replans = 0;
-  for (const auto& s : d.samples) {
+  for (const auto& s : d.samples.history()) {
     EXPECT_GT(s.clearance, d.settings.radius - 0.05) << "t=" << s.t;
     if (s.framed) {
       ++framed;
@@ -86,7 +88,7 @@ TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterminist
     }
     replans += s.out.replanned;
   }
-  EXPECT_GT(framed, static_cast<int>(d.samples.size() * 0.9));
+  EXPECT_GT(framed, static_cast<int>(d.samples.history().size() * 0.9));
   EXPECT_GT(visible, framed * 0.95) << "both actors on screen and unoccluded";
   EXPECT_GE(replans, 3) << "three requests, and the actors walk";
 }
@@ -104,10 +106,11 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
   const auto speed = [](const Sample& s) { return std::hypot(s.state.velocity.x, s.state.velocity.y, s.state.velocity.z); };
   int checked = 0;
   size_t curve = 0;
-  for (size_t i = 0; i < d.samples.size(); ++i) {
-    if (!d.samples[i].out.replanned) continue;
+  const std::vector<Sample>& samples = d.samples.history();
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!samples[i].out.replanned) continue;
     const std::vector<dc_vec3>& c = d.curves.at(curve++);
-    const Sample& s = d.samples[i];
+    const Sample& s = samples[i];
     const double v = speed(s);
     if (v < 0.3 || c.size() < 10) continue;
     // Direction of the new curve's start (it starts at rest: take a point ~3% along).
@@ -118,7 +121,7 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
                              (b.z - a.z) * s.state.velocity.z) / (len * v);
     if (cos_turn < std::cos(30 * M_PI / 180)) continue;  // a real change of direction may slow it
     double lowest = v;
-    for (size_t j = i; j < d.samples.size() && d.samples[j].t < s.t + 0.5; ++j) lowest = std::min(lowest, speed(d.samples[j]));
+    for (size_t j = i; j < samples.size() && samples[j].t < s.t + 0.5; ++j) lowest = std::min(lowest, speed(samples[j]));
     EXPECT_GT(lowest, 0.85 * v) << "replan at t=" << s.t << ": " << v << " m/s dropped to " << lowest;
     ++checked;
   }
