@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # The sanitizer and fuzzing part of CI (scripts/test.sh calls it). One clang build in
 # build-fuzz/ (or $DC_FUZZ_BUILD_DIR) with AddressSanitizer + UndefinedBehaviorSanitizer and
-# libFuzzer coverage: the whole ctest suite runs under the sanitizers, then every harness of
-# tests/fuzz runs for DC_FUZZ_SECONDS (default 20) from its seeds and regression inputs.
+# libFuzzer coverage, through ccache: the sanitizer suite (below) runs, then every harness
+# of tests/fuzz runs for DC_FUZZ_SECONDS (default 20) from its seeds and regression inputs.
 # Any sanitizer report, broken invariant, slow input (> 10 s) or runaway allocation fails it.
 #
-#   bash scripts/fuzz.sh                         # CI: suite + 20 s per harness
+# The sanitizer suite is a subset, to keep CI under its time on two cores: every module
+# suite of the plugin, the C ABI suite, the hardware and simulator suites and every fuzz
+# replay. Left out (they run in the plain build only): roadmap (a minute plain, several
+# sanitized), host (whole scenario runs, minutes plain), stress_small, interop, the C# and
+# package tests, samples_up_to_date. DC_SANITIZE_ALL=1 runs the whole suite sanitized.
+#
+#   bash scripts/fuzz.sh                         # CI: sanitizer suite + 20 s per harness
 #   DC_FUZZ_SECONDS=14400 bash scripts/fuzz.sh --fuzz-only   # four hours per harness
 #   bash scripts/fuzz.sh --fuzz-only abi scene   # only these harnesses
 set -euo pipefail
@@ -27,8 +33,16 @@ fi
 start=$(date +%s)
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDC_FUZZ=ON \
   -DDC_BUILD_BENCH=OFF -DDC_BUILD_CSHARP=OFF "${launcher[@]}" >/dev/null
+suites=(api control coordinate framing framing_library geometry hardware manipulate orientation plan safety scene sim toric trajectory)
+if [[ "${DC_SANITIZE_ALL:-0}" == "1" ]]; then
+  suite_targets=(all)
+  suite_regex='.'
+else
+  suite_targets=($(printf 'test_%s ' "${suites[@]}") $(printf 'replay_%s ' "${harnesses[@]}"))
+  suite_regex="^($(IFS='|'; echo "${suites[*]}")|fuzz_replay_.*)\$"
+fi
 if [[ $suite -eq 1 ]]; then
-  cmake --build "$build" -j "$(nproc)"
+  cmake --build "$build" -j "$(nproc)" --target "${suite_targets[@]}" $(printf 'fuzz_%s ' "${harnesses[@]}")
 else
   cmake --build "$build" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${harnesses[@]}")
 fi
@@ -40,7 +54,7 @@ if [[ $suite -eq 1 ]]; then
   t0=$(date +%s)
   # The install test builds a consumer against the sanitized library; it is covered by the
   # plain build, and its consumer is not built with the sanitizer runtime.
-  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 900 -E '^install_package$'
+  ctest --test-dir "$build" --output-on-failure -j "$(nproc)" --timeout 900 -R "$suite_regex" -E '^install_package$'
   echo "fuzz.sh: sanitizer suite $(( $(date +%s) - t0 )) s"
 fi
 

@@ -20,7 +20,7 @@ foreach(dir ${DC_TEST_DIRS})
     DC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   if(name STREQUAL "api")
     target_link_libraries(test_${name} PRIVATE dronecine GTest::gtest GTest::gtest_main)
-  elseif(name STREQUAL "host")
+  elseif(name STREQUAL "host" OR name STREQUAL "interop")
     target_link_libraries(test_${name} PRIVATE dronecine_hostlib GTest::gtest GTest::gtest_main)
   elseif(name STREQUAL "sim" OR name STREQUAL "hardware")
     target_link_libraries(test_${name} PRIVATE dronecine dronecine_sim dronecine_hardware dronecine_core GTest::gtest GTest::gtest_main)
@@ -30,6 +30,17 @@ foreach(dir ${DC_TEST_DIRS})
   add_test(NAME ${name} COMMAND test_${name} --gtest_brief=1)
   set_tests_properties(${name} PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+
+# The interop suite's client, node-ar-drone, from the npm registry into the build folder.
+# Without node or the registry it is left out and the suite skips with the reason.
+if(TARGET test_interop)
+  target_compile_definitions(test_interop PRIVATE DC_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_test(NAME interop_npm_install
+    COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_BINARY_DIR}/interop -P ${CMAKE_CURRENT_SOURCE_DIR}/interop/install_ar_drone.cmake)
+  set_tests_properties(interop_npm_install PROPERTIES FIXTURES_SETUP ar_drone_npm TIMEOUT 300)
+  set_tests_properties(interop PROPERTIES FIXTURES_REQUIRED ar_drone_npm TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "DC_INTEROP_SKIPPED")
+endif()
 
 if(DC_BUILD_BENCH)
   add_subdirectory(bench)
@@ -41,9 +52,22 @@ add_subdirectory(fuzz)
 add_test(NAME install_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DSANITIZE=${DC_SANITIZE}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-set_tests_properties(install_package PROPERTIES TIMEOUT 300)
+set_tests_properties(install_package PROPERTIES TIMEOUT 600)
+# The Unity package is assembled once (a fixture) for the install test and the C# package test.
+if(TARGET unity_package)
+  add_test(NAME unity_package_assemble COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target unity_package)
+  set_tests_properties(unity_package_assemble PROPERTIES FIXTURES_SETUP unity_pkg TIMEOUT 600)
+  set_tests_properties(install_package PROPERTIES FIXTURES_REQUIRED unity_pkg)
+endif()
 
 # The committed sample scenes are exactly what samples/gen produces.
 add_test(NAME samples_up_to_date
   COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:dronecine-gen-scenes> -DSAMPLES=${CMAKE_SOURCE_DIR}/samples/scenes
           -DWORK=${CMAKE_BINARY_DIR}/samples-check -P ${CMAKE_CURRENT_SOURCE_DIR}/install/samples_check.cmake)
+
+# Randomized safety episodes (docs/safety.md): a small fixed-seed set; the 1000-episode run is
+# the documented command `dronecine-host stress --episodes 1000 --seed 1`.
+add_test(NAME stress_small
+  COMMAND dronecine-host stress --episodes 30 --seed 1 --duration 8 --samples ${DC_SAMPLES_DIR}
+          -o ${CMAKE_BINARY_DIR}/stress_small.json)
+set_tests_properties(stress_small PROPERTIES TIMEOUT 600)

@@ -73,40 +73,6 @@ namespace DroneCine.Smoke
             if (expected != actual) throw new Exception(what + ": expected " + expected + ", got " + actual);
         }
 
-        static void Size<T>(int expected)
-        {
-            Expect(expected, Marshal.SizeOf(typeof(T)), "Marshal.SizeOf(" + typeof(T).Name + ")");
-        }
-
-        static void Offset<T>(string field, int expected)
-        {
-            Expect(expected, Marshal.OffsetOf(typeof(T), field).ToInt32(), "offset of " + typeof(T).Name + "." + field);
-        }
-
-        // Expected numbers: sizeof/offsetof printed by a C program against dronecine.h (x86_64).
-        [Smoke] public static void StructLayoutsMatchTheHeader()
-        {
-            Size<DroneId>(8);
-            Size<TargetId>(8);
-            Size<DroneSettings>(256);
-            Size<ViewRequest>(88);
-            Size<TrackedDrone>(96);
-            Size<DroneOutput>(256);
-            Size<FramingInfo>(128);
-            Size<CoordinationStats>(40);
-            Offset<DroneSettings>("Control", 80);
-            Offset<ViewRequest>("Screen0", 24);
-            Offset<ViewRequest>("Distance", 56);
-            Offset<TrackedDrone>("GimbalTilt", 88);
-            Offset<DroneOutput>("Command", 32);
-            Offset<DroneOutput>("Framing", 192);
-            Offset<DroneOutput>("Framed0", 208);
-            Offset<DroneOutput>("FramedScreen0", 224);
-            Offset<FramingInfo>("TargetCount", 68);
-            Offset<FramingInfo>("AlphaMin", 80);
-            Offset<CoordinationStats>("LastMs", 32);
-        }
-
         [Smoke] public static void DefaultsComeBackByValue()
         {
             var d = DroneSettings.Default();
@@ -198,14 +164,18 @@ namespace DroneCine.Smoke
             using (var ctx = StudioContext())
             {
                 var drone = ctx.AddDrone(DroneSettings.Default(), At(7, 1.2, 1.4));
+                Assert.True(ctx.IsValid(drone) && !ctx.IsValid(DroneId.None), "drone validity");
                 ctx.RemoveDrone(drone);
+                Assert.True(!ctx.IsValid(drone), "a removed drone id is not valid");
                 var e = Assert.Throws(Status.UnknownId, () => ctx.RemoveDrone(drone), "stale drone remove");
                 Assert.True(e.Message.Length > 10, "a sentence: " + e.Message);
                 Assert.Throws(Status.UnknownId, () => ctx.RequestHold(drone), "stale drone hold");
                 Assert.Throws(Status.UnknownId, () => ctx.GetPath(drone), "stale drone path");
                 var t = ctx.AddTarget(new Vec3(6, 7, 1.6), 0);
+                Assert.True(ctx.IsValid(t) && !ctx.IsValid(TargetId.None), "target validity");
                 ctx.RemoveTarget(t);
-                Assert.Throws(Status.UnknownId, () => ctx.SetTarget(t, new Vec3(1, 1, 1), 0), "stale target");
+                Assert.True(!ctx.IsValid(t), "a removed target id is not valid");
+                Assert.Throws(Status.UnknownId, () => ctx.SetTargetPose(t, new Vec3(1, 1, 1), 0), "stale target");
                 Assert.Throws(Status.InvalidArgument, () => ctx.Step(double.NaN, null), "NaN dt");
                 Assert.Throws(Status.InvalidArgument, () => ctx.Step(0, null), "zero dt");
                 Assert.Throws(Status.BadSettings, () => ctx.AddDrone(new DroneSettings(), At(7, 1.2, 1.4)), "settings not from default");

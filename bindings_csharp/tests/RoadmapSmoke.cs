@@ -5,7 +5,8 @@ namespace DroneCine.Smoke
 {
     public static class RoadmapSmoke
     {
-        static Context Studio()
+        // The studio with its floor; other smoke tests use it too.
+        internal static Context Studio()
         {
             var ctx = new Context();
             var s = SceneSettings.Default();
@@ -39,6 +40,40 @@ namespace DroneCine.Smoke
                 Assert.True(ctx.RoadmapSpheres().Length == st.SphereCount, "spheres copied");
                 Assert.True(ctx.RoadmapEdges().Length == st.EdgeCount, "edges copied");
                 Assert.Near(ctx.SphereVisibility(0, 0), 1.0, 0, "self visibility");
+            }
+        }
+
+        sealed class CallbackFailed : Exception { public CallbackFailed() : base("the user's progress callback failed") { } }
+
+        [Smoke] public static void ProgressExceptionReachesTheCaller()
+        {
+            using (var ctx = Studio())
+            {
+                ctx.BuildRoadmap(Quick());
+                var before = ctx.RoadmapStats;
+                var settings = Quick();
+                settings.Seed = 5;
+                int callsAfterThrow = 0;
+                bool thrown = false;
+                try
+                {
+                    ctx.BuildRoadmap(settings, null, (f, phase) =>
+                    {
+                        if (thrown) ++callsAfterThrow;
+                        if (f > 0.2) { thrown = true; throw new CallbackFailed(); }
+                        return false;
+                    });
+                    throw new Exception("BuildRoadmap returned although its progress callback threw");
+                }
+                catch (CallbackFailed e)
+                {
+                    Assert.True(e.StackTrace != null && e.StackTrace.Contains("ProgressExceptionReachesTheCaller"), "the callback's own stack trace");
+                }
+                Assert.True(callsAfterThrow == 0, "no progress calls after the throw, got " + callsAfterThrow);
+                Assert.True(ctx.RoadmapStats.NodeCount == before.NodeCount, "previous roadmap kept");
+                // The cancel the wrapper used to stop the build is not left behind as a stale error.
+                var next = Assert.Throws(Status.InvalidArgument, () => ctx.SphereVisibility(-1, 0), "next error is its own");
+                Assert.True(!next.Message.ToLowerInvariant().Contains("cancel"), "stale sentence: " + next.Message);
             }
         }
 

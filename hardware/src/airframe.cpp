@@ -28,6 +28,10 @@ FirstOrderQuadrotor::FirstOrderQuadrotor(FirstOrderQuadrotorParams p) : p_(p) {
     throw std::invalid_argument("FirstOrderQuadrotorParams.drag must be >= 0, got " + std::to_string(p.drag));
 }
 
+void FirstOrderQuadrotor::set_limits(const AirframeLimits& l) {
+  apply_limits(l, p_, "FirstOrderQuadrotor::set_limits");
+}
+
 void FirstOrderQuadrotor::reset(const Eigen::Vector3d& position, double yaw) {
   s_ = AirframeState{};
   s_.position = position;

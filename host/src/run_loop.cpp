@@ -2,7 +2,9 @@
 
 #include "plan_explain.hpp"
 #include "roadmap_host.hpp"
+#include "safety_report.hpp"
 #include "scenario_keys.hpp"
+#include "shot.hpp"
 #include "start_checks.hpp"
 
 #include <chrono>
@@ -73,6 +75,7 @@ ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, boo
   ctx.check(dc_scene_get_info(ctx.get(), &info), "dc_scene_get_info");
   floor_z_ = info.floor_z;
   load_roadmap(quiet);
+  apply_scenario_safety(ctx, d);
   if (d.contains("framings"))
     ctx.check(dc_framing_library_load(ctx.get(), sc.resolve(d["framings"].get<std::string>()).c_str()),
               "loading the framing library");
@@ -172,6 +175,10 @@ void ScenarioRun::load_drones() {
     if (!simulate_) d.quad.reset();  // external drones are measured, not integrated
     ctx_.check(dc_drone_add(ctx_.get(), &s, &d.state, &d.id), "adding " + where);
     d.settings = s;
+    dc_safety_settings safety = dc_default_safety_settings();
+    ctx_.check(dc_safety_get(ctx_.get(), &safety), "dc_safety_get");
+    d.samples.safety.radius = s.radius;
+    d.samples.safety.margin = safety.margin;
     drones_.push_back(std::move(d));
   }
   if (drones_.empty()) throw HostError("scenario '" + sc_.path + "' has no \"drones\"");
@@ -231,15 +238,22 @@ void ScenarioRun::fire(const nlohmann::json& e) {
   }
 }
 
+std::vector<dc_obstacle_id> ScenarioRun::obstacle_ids() const {
+  std::vector<dc_obstacle_id> ids;
+  for (const auto& o : obstacles_) ids.push_back(o.first);
+  return ids;
+}
+
 void ScenarioRun::move_world(double t) {
   for (auto& tg : targets_) {
     const Eigen::Vector3d p = tg.track.position(t), v = tg.track.velocity(t);
     if (std::hypot(v.x(), v.y()) > 0.2) tg.yaw = std::atan2(-v.x(), v.y());  // actors face where they walk
-    ctx_.check(dc_target_set(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
+    ctx_.check(dc_target_set_pose(ctx_.get(), tg.id, v3(p), tg.yaw, v3(v)), "moving target " + tg.name);
     if (tg.path.empty() || std::hypot(tg.path.items().back().x - p.x(), tg.path.items().back().y - p.y()) > 0.05)
       tg.path.push(v3(p));
   }
-  for (auto& [id, o] : obstacles_) ctx_.check(dc_obstacle_move(ctx_.get(), id, o.centre(t), o.shape.yaw), "moving an obstacle");
+  for (auto& [id, o] : obstacles_)
+    ctx_.check(dc_obstacle_set_pose(ctx_.get(), id, o.centre(t), o.shape.yaw, o.velocity(t)), "moving an obstacle");
 }
 
 std::vector<dc_drone_output> ScenarioRun::director_step(double dt) {
@@ -312,20 +326,20 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
       (out.plan_status == DC_PLAN_INVALID_START || out.plan_status == DC_PLAN_INVALID_GOAL))
     std::fprintf(stderr, "  drone %s at t = %.1f s: %s\n", d.name.c_str(), t_,
                  explain_plan_status(ctx_, out.plan_status, out.plan_status == DC_PLAN_INVALID_GOAL ? out.viewpoint : d.state.position,
-                                     d.settings.radius).c_str());
+                                     d.settings.radius, obstacle_ids()).c_str());
   if (out.replanned) d.last_plan_status = out.plan_status;
   if (out.replanned) {
     const dc_vec3* pts = nullptr;
     int32_t count = 0;
     ctx_.check(dc_drone_get_path(ctx_.get(), d.id, &pts, &count), "dc_drone_get_path");
     d.paths.emplace_back(pts, pts + count);
-    if (d.paths.size() > kDrawnPlans) d.paths.erase(d.paths.begin());
+    if (d.paths.size() > kDrawnPlans && !d.samples.keeps_history()) d.paths.erase(d.paths.begin());
     std::vector<dc_vec3> curve(300);
     int32_t written = 0;
     ctx_.check(dc_drone_sample_trajectory(ctx_.get(), d.id, 300, curve.data(), &written), "dc_drone_sample_trajectory");
     curve.resize(written);
     d.curves.push_back(curve);
-    if (d.curves.size() > kDrawnPlans) d.curves.erase(d.curves.begin());
+    if (d.curves.size() > kDrawnPlans && !d.samples.keeps_history()) d.curves.erase(d.curves.begin());
     d.curve = curve;
   }
   if (!d.curve.empty() && out.mode != DC_MODE_IDLE) s.tracking_error = polyline_distance(s.state.position, d.curve);
@@ -351,7 +365,7 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
     dc_framing_metrics m{};
     if (dc_framing_evaluate(ctx_.get(), &cam, &want, tg.data(), spec.data(), out.framed_count, &m, per.data()) == DC_OK) {
       for (int k = 0; k < out.framed_count; ++k) {
-        spec[k].size = std::max(per[k].size, 1e-3);
+        spec[k].screen_size = std::max(per[k].screen_size, 1e-3);
         spec[k].view_azimuth = per[k].view_azimuth;
         spec[k].view_elevation = std::clamp(per[k].view_elevation, -M_PI / 2, M_PI / 2);
       }
@@ -379,15 +393,23 @@ ShotCamera ScenarioRun::camera_of(int i, int width, int height) const {
   return cam;
 }
 
+std::vector<dc_obstacle_desc> ScenarioRun::obstacles_at(double t) const {
+  std::vector<dc_obstacle_desc> out;
+  for (const auto& [id, o] : obstacles_) {
+    out.push_back(o.shape);
+    out.back().centre = o.centre(t);
+  }
+  return out;
+}
+
 std::vector<Prop> ScenarioRun::props_for(int i) const {
-  static const Rgb palette[] = {{50, 90, 200}, {200, 60, 60}, {60, 160, 80}, {160, 90, 190}};
   std::vector<Prop> props;
   for (size_t k = 0; k < targets_.size(); ++k) {
     Prop p;
     p.kind = Prop::Person;
     p.head = v3(targets_[k].track.position(t_));
     p.floor_z = floor_z_;
-    p.colour = palette[k % 4];
+    p.colour = actor_colour(static_cast<int>(k));
     props.push_back(p);
   }
   for (size_t k = 0; k < drones_.size(); ++k) {

@@ -31,7 +31,7 @@ struct RunDrone {
   double gimbal_tilt = 0;
   bool tracked = true;                        // external drones: a pose arrived this tick
   SampleLog samples;                          // bounded: see sample_log.hpp
-  std::vector<std::vector<dc_vec3>> paths;    // the latest kDrawnPlans planned polylines
+  std::vector<std::vector<dc_vec3>> paths;    // the latest kDrawnPlans planned polylines (all when keeping history)
   std::vector<std::vector<dc_vec3>> curves;   // the latest kDrawnPlans smoothed trajectories (sampled)
   std::vector<dc_vec3> curve;                 // the current one, for tracking error
   int32_t last_plan_status = DC_PLAN_EXACT;   // failures are explained once per change
@@ -83,6 +83,11 @@ class ScenarioRun {
   std::string roadmap_summary() const { return roadmap_summary_; }
   int obstacle_count() const { return static_cast<int>(obstacles_.size()); }
   const nlohmann::json& doc() const { return sc_.doc; }
+  const Scenario& scenario() const { return sc_; }
+  const std::vector<RunDrone>& drones() const { return drones_; }
+  const std::vector<RunTarget>& targets() const { return targets_; }
+  // The scripted obstacles at time t, for renderers that keep their own scene context.
+  std::vector<dc_obstacle_desc> obstacles_at(double t) const;
 
  private:
   void load_roadmap(bool quiet);
@@ -93,6 +98,7 @@ class ScenarioRun {
   dc_view_request view_from(const nlohmann::json& j, RunDrone& d);
   void record(int i, const dc_drone_output& out);
   void move_world(double t);
+  std::vector<dc_obstacle_id> obstacle_ids() const;  // in the scenario's order
   std::vector<dc_drone_output> director_step(double dt);
 
   const Context& ctx_;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "command.hpp"
+#include "shot.hpp"
 
 namespace host {
 
@@ -27,15 +28,6 @@ Stat StreamStat::stat() const {
   return s;
 }
 
-const char* mode_name(int m) {
-  switch (m) {
-    case DC_MODE_FRAMING: return "framing";
-    case DC_MODE_SKETCH: return "sketch";
-    case DC_MODE_MANUAL: return "manual";
-    default: return "idle";
-  }
-}
-
 namespace {
 
 void write_row(std::ofstream& out, const Sample& s) {
@@ -45,7 +37,7 @@ void write_row(std::ofstream& out, const Sample& s) {
                 s.t, s.state.position.x, s.state.position.y, s.state.position.z, s.state.velocity.x, s.state.velocity.y,
                 s.state.velocity.z, s.state.yaw, s.gimbal_tilt, s.out.goal.x, s.out.goal.y, s.out.goal.z,
                 mode_name(s.out.mode), s.out.role == DC_ROLE_MASTER ? "master" : "slave", s.out.framing,
-                s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.size,
+                s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.screen_size,
                 s.framing.view_angle, s.targets_visible, s.out.command.roll, s.out.command.pitch,
                 s.out.command.vertical_speed, s.out.command.yaw_rate);
   out << line;
@@ -61,16 +53,19 @@ void SampleLog::stream_csv(const std::string& file) {
 }
 
 void SampleLog::add(const Sample& s) {
+  const bool moved = count_ == 0 || std::hypot(s.out.viewpoint.x - last_.out.viewpoint.x, s.out.viewpoint.y - last_.out.viewpoint.y) > 0.3;
+  if (s.out.mode != DC_MODE_IDLE && moved) viewpoints.push(s.out.viewpoint);
+  safety.add(s.out);
   ++count_;
   last_ = s;
   if (keep_history_) history_.push_back(s);
   if (s.framed) {
     err_position.add(s.framing.position);
-    err_size.add(s.framing.size);
+    err_size.add(s.framing.screen_size);
     err_view.add(s.framing.view_angle);
     ++framed;
     visible_all += s.targets_visible == s.out.framed_count;
-    plot.push({s.t, s.framing.position, s.framing.size, s.framing.view_angle});
+    plot.push({s.t, s.framing.position, s.framing.screen_size, s.framing.view_angle});
   }
   if (s.tracking_error >= 0) track.add(s.tracking_error);
   if (s.out.replanned) {

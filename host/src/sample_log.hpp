@@ -2,6 +2,7 @@
 // What a run keeps of its per-tick samples: the latest one, streaming statistics, the CSV
 // row written as it happens, and evenly thinned series for the plots. Memory stays flat
 // however long the run (an hour at 30 Hz with four drones is 432 000 samples).
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -53,9 +54,6 @@ class Thinned {
   std::vector<T> items_;
 };
 
-// "framing", "sketch", "manual" or "idle" for a dc_mode.
-const char* mode_name(int mode);
-
 struct Stat {
   double mean = 0, max = 0, median = 0;
   int64_t n = 0;
@@ -73,6 +71,23 @@ class StreamStat {
   Thinned<double> sub_{1 << 16};
 };
 
+// Per hazard kind, from the clearances dc_step reports each tick (safety_report.hpp).
+struct SafetyKindTally {
+  int under_radius = 0;   // ticks with clearance < radius (contact)
+  int under_margin = 0;   // ticks with clearance < radius + margin
+  double min_clearance = INFINITY;  // m, centre to surface
+};
+
+struct SafetyTally {
+  std::array<SafetyKindTally, DC_HAZARD_KIND_COUNT> kind{};
+  int ticks = 0, filtered = 0, dodging = 0, escaping = 0;
+  double radius = 0, margin = 0;
+  void add(const dc_drone_output& out);
+  int contact_ticks() const;        // ticks under the radius against anything
+  double min_clearance() const;     // over every kind
+  int worst_kind() const;           // kind of the smallest clearance, -1 none
+};
+
 struct PlotPoint {
   double t, position, size, view_angle;
 };
@@ -85,6 +100,7 @@ class SampleLog {
   // Tests that check every tick keep every sample from now on (unbounded: not for long runs).
   void keep_history() { keep_history_ = true; }
   const std::vector<Sample>& history() const { return history_; }
+  bool keeps_history() const { return keep_history_; }
 
   // The vector-like part the run loop and tests use.
   bool empty() const { return count_ == 0; }
@@ -96,6 +112,8 @@ class SampleLog {
   double min_clearance = INFINITY;
   Thinned<PlotPoint> plot;   // framed samples, for the framing-error plot
   Thinned<dc_vec3> flown;    // positions, for the top view
+  Thinned<dc_vec3> viewpoints{1024};  // each request's viewpoint where it changes, for the top view
+  SafetyTally safety;        // radius and margin set when the drone is added
 
  private:
   int64_t count_ = 0;

@@ -69,6 +69,13 @@ const std::vector<KeySpec>& scenario_keys() {
       {.path = "obstacles[].waypoints[].speed", .type = T::Number, .doc = "m/s from the previous waypoint", .def = "1", .lo = 0, .hi = 100, .lo_open = true},
       {.path = "obstacles[].loop", .type = T::Bool, .doc = "repeat the path", .def = "false"},
 
+      {.path = "safety", .type = T::Object, .doc = "dc_safety_settings for every drone (docs/safety.md)"},
+      {.path = "safety.margin", .type = T::Number, .doc = "m kept beyond each drone's radius", .def = "0.2", .lo = 0, .hi = 5},
+      {.path = "safety.horizon", .type = T::Number, .doc = "s of constant-velocity prediction of moving hazards", .def = "2.5", .lo = 0.5, .hi = 30},
+      {.path = "safety.brake_fraction", .type = T::Number, .doc = "of g tan(max tilt) the filter counts on to brake", .def = "0.7", .lo = 0, .hi = 1, .lo_open = true},
+      {.path = "safety.target_radius", .type = T::Number, .doc = "m, an actor's body radius", .def = "0.3", .lo = 0, .hi = 2},
+      {.path = "safety.filter", .type = T::Bool, .doc = "the last-line filter shapes every command", .def = "true"},
+
       {.path = "drones", .type = T::ObjectList, .doc = "camera drones", .required = true},
       {.path = "drones[].name", .type = T::String, .doc = "unique name", .def = "drone<index>"},
       {.path = "drones[].role", .type = T::String, .doc = "exactly one master", .def = "master", .choices = "master|slave"},

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "box_mesh.hpp"
+#include "api_context.hpp"
 #include "dronecine/dronecine.h"
 
 namespace {
@@ -23,18 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct Ctx {
-  dc_context* c = nullptr;
-  Ctx() { EXPECT_EQ(dc_context_create(&c), DC_OK); }
-  ~Ctx() { dc_context_destroy(c); }
-  void load_cube() {
-    auto s = dctest::floor_and_cube();
-    dc_scene_settings st = dc_default_scene_settings();
-    st.has_ceiling = 1;
-    st.ceiling_z = 3;
-    ASSERT_EQ(dc_scene_load_arrays(c, s.xyz.data(), s.vertex_count(), s.indices.data(), s.triangle_count(), &st), DC_OK)
-        << dc_last_error(c);
-  }
+// The shared context plus the drone and target the rows act on.
+struct Ctx : dctest::Ctx {
   dc_drone_id drone(int32_t role = DC_ROLE_MASTER) {
     dc_drone_settings s = dc_default_drone_settings();
     s.role = role;
@@ -119,6 +109,11 @@ dc_status step_with(Ctx& x, double dt, dc_drone_id id) {
   t.id = id;
   t.state.position = {2, 2, 1.5};
   return dc_step(x.c, dt, &t, 1);
+}
+dc_status safety_with(Ctx& x, const std::function<void(dc_safety_settings&)>& edit) {
+  dc_safety_settings s = dc_default_safety_settings();
+  edit(s);
+  return dc_safety_set(x.c, &s);
 }
 dc_status arrays(Ctx& x, std::vector<double> v) {
   const int32_t idx[] = {0, 1, 2};
@@ -255,13 +250,13 @@ std::vector<Row> rows() {
          return dc_obstacle_add(x.c, &o, &id);
        },
        DC_ERROR_INVALID_ARGUMENT, {"desc->centre"}},
-      {"obstacle_forged_id", true, [](Ctx& x) { return dc_obstacle_move(x.c, dc_obstacle_id{3, 9}, {1, 1, 1}, 0); },
+      {"obstacle_forged_id", true, [](Ctx& x) { return dc_obstacle_set_pose(x.c, dc_obstacle_id{3, 9}, {1, 1, 1}, 0, {0, 0, 0}); },
        DC_ERROR_UNKNOWN_ID, {}},
       {"target_stale_id", true,
        [](Ctx& x) {
          const dc_target_id t = x.target();
          dc_target_remove(x.c, t);
-         return dc_target_set(x.c, t, {1, 1, 1}, 0, {0, 0, 0});
+         return dc_target_set_pose(x.c, t, {1, 1, 1}, 0, {0, 0, 0});
        },
        DC_ERROR_UNKNOWN_ID, {}},
       {"target_position_1e7", true,
@@ -303,6 +298,62 @@ std::vector<Row> rows() {
          return dc_roadmap_build(x.c, &s, scratch().string().c_str(), nullptr, nullptr);
        },
        DC_ERROR_IO, {"directory"}},
+      // Safety settings, ids and pointers: each mistake named, none silently kept.
+      {"safety_margin_negative", false, [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.margin = -1; }); },
+       DC_ERROR_INVALID_ARGUMENT, {"margin", "-1"}},
+      {"safety_horizon_nan", false, [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.horizon = kNaN; }); },
+       DC_ERROR_INVALID_ARGUMENT, {"horizon"}},
+      {"safety_brake_fraction_zero", false,
+       [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.brake_fraction = 0; }); }, DC_ERROR_INVALID_ARGUMENT,
+       {"brake_fraction"}},
+      {"safety_filter_2", false, [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.filter = 2; }); },
+       DC_ERROR_INVALID_ARGUMENT, {"filter", "0 or 1"}},
+      {"safety_wrong_size", false, [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.size = 7; }); },
+       DC_ERROR_INVALID_ARGUMENT, {"size"}},
+      {"obstacle_velocity_nan", true,
+       [](Ctx& x) {
+         dc_obstacle_desc o = dc_default_obstacle_desc();
+         o.centre = {5, 2, 1};
+         dc_obstacle_id id{};
+         if (dc_obstacle_add(x.c, &o, &id) != DC_OK) return DC_ERROR_INTERNAL;
+         return dc_obstacle_set_pose(x.c, id, {5, 2, 1}, 0, {kNaN, 0, 0});
+       },
+       DC_ERROR_INVALID_ARGUMENT, {"velocity"}},
+      {"obstacle_remove_forged", true, [](Ctx& x) { return dc_obstacle_remove(x.c, dc_obstacle_id{2, 5}); }, DC_ERROR_UNKNOWN_ID, {}},
+      {"target_velocity_inf", true,
+       [](Ctx& x) { return dc_target_set_pose(x.c, x.target(), {7, 7, 1.7}, 0, {INFINITY, 0, 0}); }, DC_ERROR_INVALID_ARGUMENT,
+       {"velocity"}},
+      {"framing_removed_target", true,
+       [](Ctx& x) {
+         const dc_drone_id d = x.drone();
+         dc_view_request v = dc_default_view_request();
+         v.target_count = 1;
+         v.targets[0] = x.target();
+         dc_target_remove(x.c, v.targets[0]);
+         return dc_drone_request_framing(x.c, d, &v);
+       },
+       DC_ERROR_UNKNOWN_ID, {}},
+      {"step_removed_drone", true,
+       [](Ctx& x) {
+         const dc_drone_id d = x.drone();
+         dc_drone_remove(x.c, d);
+         return step_with(x, 1.0 / 30, d);
+       },
+       DC_ERROR_UNKNOWN_ID, {}},
+      {"step_negative_count", true,
+       [](Ctx& x) {
+         x.drone();
+         return dc_step(x.c, 1.0 / 30, nullptr, -1);
+       },
+       DC_ERROR_INVALID_ARGUMENT, {"count"}},
+      {"step_results_null", false,
+       [](Ctx& x) {
+         int32_t n = 0;
+         return dc_step_results(x.c, nullptr, &n);
+       },
+       DC_ERROR_NULL_ARGUMENT, {"out"}},
+      {"sketch_null_points", true, [](Ctx& x) { return dc_drone_request_sketch(x.c, x.drone(), nullptr, 3, nullptr); },
+       DC_ERROR_NULL_ARGUMENT, {"points"}},
   };
 }
 
@@ -380,6 +431,6 @@ TEST(ApiBadInput, ForgedRoadmapCacheIsRejected) {
   EXPECT_NE(std::string(msg).find("rebuilt"), std::string::npos) << msg;
 }
 
-TEST(ApiBadInput, TableCoversTheIssue) { EXPECT_GE(rows().size(), 45u); }
+TEST(ApiBadInput, TableCoversTheIssue) { EXPECT_GE(rows().size(), 60u); }
 
 }  // namespace

@@ -6,8 +6,8 @@ foreach(src ${DC_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_compile_definitions(${name} PRIVATE DC_SAMPLES_DIR="${CMAKE_SOURCE_DIR}/samples")
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-  if(name STREQUAL "bench_soak")
-    # The soak runs the host's loop, which uses only the shared plugin (as the host does).
+  # The soak runs the host's loop and bench_video its renderer, both through the public header only.
+  if(name STREQUAL "bench_soak" OR name STREQUAL "bench_video")
     target_link_libraries(${name} PRIVATE dronecine_hostlib benchmark::benchmark)
   else()
     target_link_libraries(${name} PRIVATE dronecine_core benchmark::benchmark)

@@ -147,7 +147,7 @@ struct Driver {
         break;
       }
       case 6:
-        if (in.byte() & 1) check(dc_obstacle_move(ctx, pick(obstacles), in.vec(), in.number()), "dc_obstacle_move");
+        if (in.byte() & 1) check(dc_obstacle_set_pose(ctx, pick(obstacles), in.vec(), in.number(), in.vec()), "dc_obstacle_set_pose");
         else check(dc_obstacle_remove(ctx, pick(obstacles)), "dc_obstacle_remove");
         break;
       case 7: {
@@ -158,7 +158,7 @@ struct Driver {
         break;
       }
       case 8:
-        if (in.byte() & 1) check(dc_target_set(ctx, pick(targets), in.vec(), in.number(), in.vec()), "dc_target_set");
+        if (in.byte() & 1) check(dc_target_set_pose(ctx, pick(targets), in.vec(), in.number(), in.vec()), "dc_target_set_pose");
         else check(dc_target_remove(ctx, pick(targets)), "dc_target_remove");
         break;
       case 9: {

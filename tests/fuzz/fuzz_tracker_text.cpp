@@ -1,5 +1,5 @@
 // Recorded tracks: the tracker's CSV and BVH readers (hardware/src/tracker.cpp, bvh.cpp) and
-// the host simulator's BVH clip reader (host/sim/bvh.cpp). The first byte picks the reader.
+// the BVH clip reader the host's scripted actors use (hw::BvhClip). The first byte picks the reader.
 // Invariants: a rejection is a std::exception with a message; an accepted track is finite.
 #include <stdexcept>
 

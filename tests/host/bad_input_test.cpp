@@ -102,6 +102,11 @@ std::vector<Row> rows() {
       {"misspelt_fov", {set("/drones/0/fov", 60)}, 1, {"drones[0].fov", "unknown key", "fov_deg"}},
       {"misspelt_theta", {set("/timeline/0/framing/thetaa", 0.5)}, 1, {"timeline[0].framing.thetaa", "theta"}},
       {"misspelt_top_level", {set("/drone", json::array())}, 1, {"unknown key", "drones"}},
+      // The safety block (issue 12) is in the same key table.
+      {"safety_misspelt", {set("/safety", json::parse(R"({"marign": 0.3})"))}, 1, {"safety.marign", "did you mean \"margin\""}},
+      {"safety_margin_range", {set("/safety", json::parse(R"({"margin": 9})"))}, 1, {"safety.margin", "[0, 5]"}},
+      {"safety_filter_string", {set("/safety", json::parse(R"({"filter": "on"})"))}, 1, {"safety.filter", "true or false"}},
+      {"safety_not_object", {set("/safety", 0.2)}, 1, {"safety", "must be an object"}},
       {"tilt_deg_string", {set("/drones/0/tilt_deg", "x")}, 1, {"drones[0].tilt_deg", "array of 2 numbers"}},
       {"tilt_deg_short", {set("/drones/0/tilt_deg", json::array({-30}))}, 1, {"drones[0].tilt_deg", "2 numbers"}},
       {"tilt_deg_inverted", {set("/drones/0/tilt_deg", json::array({10, -30}))}, 1, {"drones[0].tilt_deg", "min <= max"}},

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sample_scenario.hpp"
 #include "dronecine_hw/ardrone_emulator.hpp"
 #include "dronecine_hw/clock.hpp"
 #include "dronecine_hw/emulator_tracker.hpp"
@@ -27,14 +28,7 @@ namespace fs = std::filesystem;
 
 constexpr double kPeriod = 1.0 / 50;  // `fly`'s default --rate
 
-// A scenario from samples/, with its roadmap cache in a private folder (see scenario_run_test).
-Scenario sample(const std::string& name, const std::string& tag) {
-  Scenario sc = load_scenario(std::string(DC_SAMPLES_DIR) + "/scenarios/" + name);
-  const fs::path dir = fs::temp_directory_path() / ("dronecine_test_" + tag);
-  fs::create_directories(dir);
-  sc.doc["roadmap"]["cache"] = (dir / "roadmap.dcrm").string();
-  return sc;
-}
+using dctest::sample_scenario;
 
 double dist(const Eigen::Vector3d& a, const dc_vec3& b) { return std::hypot(a.x() - b.x, a.y() - b.y, a.z() - b.z); }
 
@@ -42,6 +36,7 @@ double dist(const Eigen::Vector3d& a, const dc_vec3& b) { return std::hypot(a.x(
 struct FlyingTrace {
   int ticks = 0;           // Flying ticks
   int commanded = 0;       // ... in which the director's motion passed the supervisor
+  int pitch_saturated = 0; // ... in which the director asked for full pitch
   double first_distance = -1, last_distance = -1, min_distance = INFINITY;  // truth to viewpoint
 };
 
@@ -62,7 +57,7 @@ struct EmulatedFlight {
 
   // first_order: the emulator's own airframe instead of the simulator's quadrotor.
   EmulatedFlight(const std::string& file, const std::string& tag, double fly_seconds, bool first_order = false)
-      : sc(sample(file, tag)), run(ctx, sc, /*quiet=*/true, /*simulate=*/false), fence(fence_from_scene(ctx)) {
+      : sc(sample_scenario(file, tag)), run(ctx, sc, /*quiet=*/true, /*simulate=*/false), fence(fence_from_scene(ctx)) {
     // As cmd_fly's make_fleet: one emulator per scenario drone, started where `fly --emulate`
     // starts them, each on its own pair of loopback ports.
     std::vector<const hw::ArDroneEmulator*> raw;
@@ -70,7 +65,7 @@ struct EmulatedFlight {
     for (auto& d : run.drones()) d.samples.keep_history();  // the checks below walk every tick
     for (int i = 0; i < static_cast<int>(run.drones().size()); ++i) {
       emulators.push_back(make_emulator(fence, i, first_order));
-      links.push_back(std::make_unique<hw::ArDroneLink>(loopback_link(*emulators.back())));
+      links.push_back(std::make_unique<hw::ArDroneLink>(loopback_link(*emulators.back(), drone_limits(run, i, fence, false))));
       raw.push_back(emulators.back().get());
       lp.push_back(links.back().get());
     }
@@ -108,6 +103,7 @@ struct EmulatedFlight {
       if (samples.empty()) continue;
       ++tr.ticks;
       tr.commanded += seq->commands()[i].has_value();
+      tr.pitch_saturated += seq->commands()[i] && std::abs(seq->commands()[i]->pitch) >= 0.999;
       const double d = dist(emulators[i]->truth().position, samples.back().out.viewpoint);
       if (tr.first_distance < 0) tr.first_distance = d;
       tr.last_distance = d;
@@ -159,6 +155,14 @@ void expect_clean_flight(EmulatedFlight& f) {
     ASSERT_GT(tr.ticks, 0);
     EXPECT_NEAR(tr.ticks, f.cfg.fly_duration / kPeriod, 2);
     EXPECT_EQ(tr.commanded, tr.ticks) << "the director's commands reached the drone";
+    // default.json's master: 211 of 376 while Flying began with the drone still climbing out
+    // of its take-off and the LQR's tilt state was navdata 15 Hz old; 74 with both fixed.
+    // What remains is the first plan: from the fence corner its path doubles back through
+    // the roadmap (docs/hardware.md, "The pitch saturation").
+    std::printf("[ note     ] %s: pitch saturated on %d of %d flying ticks\n", d.name.c_str(), tr.pitch_saturated, tr.ticks);
+    // With the safety layer's replans and the banded smoother merged, the master saturates on
+    // about 165 of 376 ticks (issue 17's note): bounded here so a further regression fails.
+    EXPECT_LT(tr.pitch_saturated, tr.ticks / 2);
     EXPECT_EQ(static_cast<int>(d.samples.size()), tr.ticks) << "one director sample per Flying tick";
     // Plan statuses. A master plans to the viewpoint its request asks for, in free space:
     // every plan it made is exact. A slave's viewpoint is a library framing the coordinator

@@ -3,6 +3,9 @@
 // a scenario the host accepts but the schema rejects, or the reverse, is caught.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -78,12 +81,33 @@ TEST(ScenarioSchema, ShippedSchemaIsGenerated) {
 
 TEST(ScenarioSchema, EveryShippedScenarioValidatesAgainstTheSchemaAndTheHost) {
   const json schema = read_json(kScenarios / "scenario.schema.json");
-  const auto files = shipped_scenarios();
-  ASSERT_GE(files.size(), 4u);
+  auto files = shipped_scenarios();
+  ASSERT_GE(files.size(), 5u);
+  // The scenarios kept under tests/ (the fuzzer's seeds) are scenarios too.
+  for (const auto& e : fs::directory_iterator(fs::path(DC_SAMPLES_DIR) / "../tests/fuzz/corpus/scenario")) files.push_back(e.path());
   for (const auto& f : files) {
     const json doc = read_json(f);
     EXPECT_EQ(violation(schema, doc, "$"), "") << f;
     EXPECT_NO_THROW(host::validate_scenario(doc, f.string())) << f;
+  }
+}
+
+// The scenarios `stress` generates are validated on every episode it runs; here a few are
+// written out (--episode K writes OUTPUT.scenario.json) and checked against the schema too.
+TEST(ScenarioSchema, StressScenariosValidate) {
+  const json schema = read_json(kScenarios / "scenario.schema.json");
+  const fs::path dir = fs::temp_directory_path() / "dronecine_test_stress_schema";
+  fs::create_directories(dir);
+  for (int k : {0, 3, 7}) {
+    const std::string out = (dir / ("ep" + std::to_string(k) + ".json")).string();
+    const std::string cmd = std::string(DC_BINARY_DIR) + "/host/dronecine-host stress --episode " + std::to_string(k) +
+                            " --seed 5 --duration 2 --samples " + DC_SAMPLES_DIR + " -o " + out + " > /dev/null 2>&1";
+    const int rc = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(rc)) << cmd;
+    ASSERT_NE(WEXITSTATUS(rc), 1) << "stress refused its own episode " << k << ": " << cmd;  // 3 is a contact, not a refusal
+    const json doc = read_json(out + ".scenario.json");
+    EXPECT_EQ(violation(schema, doc, "$"), "") << out;
+    EXPECT_NO_THROW(host::validate_scenario(doc, out)) << out;
   }
 }
 

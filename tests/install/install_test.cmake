@@ -1,5 +1,5 @@
 # Installs the built project into a scratch prefix and builds samples/minimal.c against the
-# installed package config, then runs it on the default scene.
+# installed package config, then runs it on the default scene and checks what it printed.
 set(prefix ${BUILD_DIR}/install-test/prefix)
 set(work ${BUILD_DIR}/install-test/build)
 file(REMOVE_RECURSE ${BUILD_DIR}/install-test)
@@ -27,5 +27,53 @@ execute_process(COMMAND ${work}/minimal ${prefix}/share/dronecine/samples/scenes
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(rc)
-  message(FATAL_ERROR "minimal failed (${rc}):\n${err}")
+  message(FATAL_ERROR "minimal failed (${rc}):\n${out}\n${err}")
 endif()
+# The walk must have happened, not just exited 0: a roadmap, goals along the way, arrival.
+foreach(expected "roadmap: [1-9][0-9]* spheres" "t= 0.00 s  goal" "DC_ERROR_IO" "the drone reached its viewpoint")
+  if(NOT out MATCHES "${expected}")
+    message(FATAL_ERROR "minimal's output lacks \"${expected}\":\n${out}")
+  endif()
+endforeach()
+
+# The installed library carries a RUNPATH, the Unity package and DroneCine.dll are installed,
+# and samples/minimal.c builds with nothing but pkg-config's flags.
+file(GLOB_RECURSE installed_lib ${prefix}/lib*/libdronecine.so)
+execute_process(COMMAND readelf -d ${installed_lib} OUTPUT_VARIABLE dyn)
+if(NOT dyn MATCHES "RUNPATH[^\n]*\\$ORIGIN")
+  message(FATAL_ERROR "installed ${installed_lib} has no RUNPATH with $ORIGIN:\n${dyn}")
+endif()
+file(GLOB pkg_json ${prefix}/share/dronecine/unity/com.dronecine.dronecine/package.json)
+file(GLOB pkg_tgz ${prefix}/share/dronecine/unity/com.dronecine.dronecine-*.tgz)
+if(NOT pkg_json OR NOT pkg_tgz)
+  message(FATAL_ERROR "cmake --install did not install the Unity package (folder and .tgz)")
+endif()
+if(EXISTS ${BUILD_DIR}/csharp/DroneCine.dll)
+  file(GLOB_RECURSE dll ${prefix}/lib*/DroneCine.dll)
+  if(NOT dll)
+    message(FATAL_ERROR "cmake --install did not install DroneCine.dll")
+  endif()
+endif()
+if(SANITIZE)
+  return()  # a sanitized library needs the sanitizer flags pkg-config does not carry
+endif()
+file(GLOB_RECURSE pc ${prefix}/*/dronecine.pc)
+get_filename_component(pcdir "${pc}" DIRECTORY)
+set(ENV{PKG_CONFIG_PATH} ${pcdir})
+execute_process(COMMAND pkg-config --cflags --libs dronecine OUTPUT_VARIABLE flags RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(rc)
+  message(FATAL_ERROR "pkg-config does not know dronecine (PKG_CONFIG_PATH=${pcdir})")
+endif()
+separate_arguments(flags UNIX_COMMAND "${flags}")
+get_filename_component(libdir "${installed_lib}" DIRECTORY)
+execute_process(COMMAND cc ${SOURCE_DIR}/samples/minimal.c ${flags} -lm -Wl,-rpath,${libdir} -o ${work}/minimal-pc
+  RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc)
+  message(FATAL_ERROR "cc samples/minimal.c $(pkg-config --cflags --libs dronecine) -lm failed:\n${err}")
+endif()
+execute_process(COMMAND ${work}/minimal-pc ${prefix}/share/dronecine/samples/scenes/studio.obj
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(rc OR NOT out MATCHES "the drone reached its viewpoint")
+  message(FATAL_ERROR "minimal built with pkg-config failed (${rc}):\n${out}")
+endif()
+message("pkg-config build of minimal.c: ok")

@@ -8,13 +8,16 @@ namespace DroneCine
 {
     public enum SmoothStatus : int { Optimal = 0, Approximate = 1, SolverFailed = 2, NotOptimised = 3 }
     public enum FollowInput : int { Acceleration = 0, Speed = 1 }
+    // Both reach the same optimum; Ipopt is the reference, the interior point the fast default.
+    public enum SmoothSolver : int { InteriorPoint = 0, Ipopt = 1 }
 
     [StructLayout(LayoutKind.Sequential)]
     public struct TrajectoryId
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        public bool IsNone { get { return Index == 0; } }
+        public static TrajectoryId None { get { return default(TrajectoryId); } }
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -22,7 +25,8 @@ namespace DroneCine
     {
         public int Index;
         public uint Generation;
-        public bool IsNone { get { return Index == 0 && Generation == 0; } }
+        public bool IsNone { get { return Index == 0; } }
+        public static FollowerId None { get { return default(FollowerId); } }
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -38,6 +42,7 @@ namespace DroneCine
         public double Tolerance;
         public Vec3 StartVelocity;       // m/s at the first key point (a drone replanning in flight)
         public Vec3 StartAcceleration;   // m/s^2 at the first key point
+        public SmoothSolver Solver;
         public static TrajectorySettings Default() { return Native.dc_default_trajectory_settings(); }
     }
 
@@ -128,6 +133,7 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern TrajectorySettings dc_default_trajectory_settings();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_smooth(ContextHandle ctx, Vec3[] keys, Portal[] portals, int count, ref TrajectorySettings s, out TrajectoryId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_destroy(ContextHandle ctx, TrajectoryId id);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_trajectory_is_valid(ContextHandle ctx, TrajectoryId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_get_info(ContextHandle ctx, TrajectoryId id, ref TrajectoryInfo info);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_evaluate(ContextHandle ctx, TrajectoryId id, double t, out TrajectorySample s);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_trajectory_sample_uniform(ContextHandle ctx, TrajectoryId id, int count, [Out] TrajectorySample[] samples);
@@ -136,6 +142,7 @@ namespace DroneCine
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_follower_create(ContextHandle ctx, TrajectoryId trajectory, ref FollowerSettings s, out FollowerId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_follower_step(ContextHandle ctx, FollowerId id, double dt, Vec3 drone, double input, int mode, out FollowGoal goal);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_follower_destroy(ContextHandle ctx, FollowerId id);
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern int dc_follower_is_valid(ContextHandle ctx, FollowerId id);
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern ControllerSettings dc_default_controller_settings();
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)] internal static extern Status dc_controller_step(ContextHandle ctx, ref ControllerSettings s, ref DroneState state, ref Reference reference, out DroneCommand command);
     }

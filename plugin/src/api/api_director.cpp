@@ -80,6 +80,11 @@ void fill_outputs(dc_context* ctx) {
         o.framed_screen[i] = {d.view.screen[i].x(), d.view.screen[i].y()};
       }
     }
+    for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k) o.clearance[k] = out.gaps[k];
+    o.safety_flags = (out.filtered ? DC_SAFETY_FILTERED : 0) | (out.dodging ? DC_SAFETY_DODGING : 0) |
+                     (out.escaping ? DC_SAFETY_ESCAPING : 0);
+    o.threat_kind = out.threat_kind;
+    o.threat_time = out.threat_time;
     ctx->step_results.push_back(o);
   });
 }
@@ -89,17 +94,18 @@ void fill_outputs(dc_context* ctx) {
 extern "C" {
 
 DC_API dc_drone_settings dc_default_drone_settings(void) {
+  const director::DroneSpec d;
   dc_drone_settings s{};
   s.size = sizeof(dc_drone_settings);
-  s.fov_h = 78.0 * geometry::kPi / 180;
-  s.aspect = 16.0 / 9.0;
-  s.tilt_min = 0;
-  s.tilt_max = 0;
-  s.safety_distance = 1.0;
-  s.radius = 0.35;
-  s.max_speed = 2.0;
-  s.max_acceleration = 1.5;
-  s.role = DC_ROLE_MASTER;
+  s.fov_h = d.model.camera.fov_h;
+  s.aspect = d.model.camera.aspect;
+  s.tilt_min = d.model.tilt.min;
+  s.tilt_max = d.model.tilt.max;
+  s.safety_distance = d.model.safety_distance;
+  s.radius = d.radius;
+  s.max_speed = d.limits.max_speed;
+  s.max_acceleration = d.limits.max_acceleration;
+  s.role = static_cast<int32_t>(d.role);
   s.control = dc_default_controller_settings();
   return s;
 }
@@ -135,6 +141,14 @@ DC_API dc_status dc_drone_remove(dc_context* ctx, dc_drone_id id) {
   return guarded(ctx, "dc_drone_remove", [&] { ctx->director.remove_drone(to_id(id)); });
 }
 
+DC_API int32_t dc_drone_is_valid(const dc_context* ctx, dc_drone_id id) {
+  return ctx && ctx->director.has_drone(to_id(id)) ? 1 : 0;
+}
+
+DC_API int32_t dc_target_is_valid(const dc_context* ctx, dc_target_id id) {
+  return ctx && ctx->director.has_target(to_id(id)) ? 1 : 0;
+}
+
 DC_API dc_status dc_target_add(dc_context* ctx, dc_vec3 position, double yaw, dc_target_id* out_id) {
   return guarded(ctx, "dc_target_add", [&] {
     require(out_id, "out_id");
@@ -152,8 +166,8 @@ DC_API dc_status dc_target_remove(dc_context* ctx, dc_target_id id) {
   return guarded(ctx, "dc_target_remove", [&] { ctx->director.remove_target(to_id(id)); });
 }
 
-DC_API dc_status dc_target_set(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity) {
-  return guarded(ctx, "dc_target_set", [&] {
+DC_API dc_status dc_target_set_pose(dc_context* ctx, dc_target_id id, dc_vec3 position, double yaw, dc_vec3 velocity) {
+  return guarded(ctx, "dc_target_set_pose", [&] {
     require_finite(yaw, "yaw");
     director::Target t;
     t.position = to_vec(position, "position");
@@ -220,6 +234,45 @@ DC_API dc_status dc_step(dc_context* ctx, double dt, const dc_tracked_drone* tra
     }
     ctx->director.step(world_of(ctx), dt, states);
     fill_outputs(ctx);
+  });
+}
+
+DC_API dc_safety_settings dc_default_safety_settings(void) {
+  const safety::SafetySettings d;
+  dc_safety_settings s{};
+  s.size = sizeof(dc_safety_settings);
+  s.margin = d.margin;
+  s.horizon = d.horizon;
+  s.brake_fraction = d.brake_fraction;
+  s.target_radius = d.target_radius;
+  s.filter = d.filter ? 1 : 0;
+  return s;
+}
+
+DC_API dc_status dc_safety_set(dc_context* ctx, const dc_safety_settings* settings) {
+  return guarded(ctx, "dc_safety_set", [&] {
+    require_settings(settings, "settings");
+    if (settings->filter != 0 && settings->filter != 1)
+      fail(Status::InvalidArgument, "settings->filter must be 0 or 1, got ", settings->filter);
+    safety::SafetySettings s;
+    s.margin = settings->margin;
+    s.horizon = settings->horizon;
+    s.brake_fraction = settings->brake_fraction;
+    s.target_radius = settings->target_radius;
+    s.filter = settings->filter != 0;
+    ctx->director.set_safety_settings(s);
+  });
+}
+
+DC_API dc_status dc_safety_get(dc_context* ctx, dc_safety_settings* out) {
+  return guarded(ctx, "dc_safety_get", [&] {
+    require_settings(out, "out");
+    const auto& s = ctx->director.safety_settings();
+    out->margin = s.margin;
+    out->horizon = s.horizon;
+    out->brake_fraction = s.brake_fraction;
+    out->target_radius = s.target_radius;
+    out->filter = s.filter ? 1 : 0;
   });
 }
 

@@ -8,8 +8,9 @@ namespace {
 
 scene::SceneSettings convert(const dc_scene_settings& s) {
   scene::SceneSettings out;
-  if (s.up_axis != DC_UP_Z && s.up_axis != DC_UP_Y)
-    fail(Status::InvalidArgument, "settings->up_axis must be DC_UP_Z (0) or DC_UP_Y (1), got ", s.up_axis);
+  if (s.up_axis != DC_UP_Z && s.up_axis != DC_UP_Y && s.up_axis != DC_UP_Y_LEFT)
+    fail(Status::InvalidArgument, "settings->up_axis must be DC_UP_Z (0), DC_UP_Y (1) or DC_UP_Y_LEFT (2), got ",
+         s.up_axis);
   out.import.up = static_cast<scene::UpAxis>(s.up_axis);
   out.import.scale = s.scale;
   if (s.has_floor) out.floor_z = s.floor_z;
@@ -37,6 +38,28 @@ scene::Shape to_shape(const dc_obstacle_desc& d) {
   s.half_height = d.half_height;
   s.yaw = d.yaw;
   return s;
+}
+
+// The core reports an obstacle hit by slot index; the caller gets the id it was handed.
+void fill_hit(const scene::Scene& sc, const scene::Hit& hit, dc_ray_hit& h) {
+  h.hit = 1;
+  h.distance = hit.t;
+  h.point = from_vec(hit.point);
+  h.normal = from_vec(hit.normal);
+  switch (hit.kind) {
+    case scene::HitKind::Static:
+      h.kind = DC_HIT_MESH;
+      h.triangle = hit.primitive;
+      break;
+    case scene::HitKind::Obstacle: {
+      const auto id = sc.obstacles().id_at_index(hit.primitive);
+      h.kind = DC_HIT_OBSTACLE;
+      h.obstacle = {id.index, id.generation};
+      break;
+    }
+    case scene::HitKind::Bounds:
+      fail(Status::Internal, "a ray reported a scene-bounds hit, which dc_scene_raycast does not test");
+  }
 }
 
 }  // namespace
@@ -102,15 +125,8 @@ DC_API dc_status dc_scene_raycast(dc_context* ctx, const dc_vec3* origins, const
       if (!(d.norm() > 0)) fail(Status::InvalidArgument, "directions[", i, "] has zero length");
       dc_ray_hit& h = out_hits[i];
       h = dc_ray_hit{};
-      h.primitive = -1;
-      if (auto hit = sc.raycast(o, d, max_distance)) {
-        h.hit = 1;
-        h.kind = static_cast<int32_t>(hit->kind);
-        h.distance = hit->t;
-        h.point = from_vec(hit->point);
-        h.normal = from_vec(hit->normal);
-        h.primitive = hit->primitive;
-      }
+      h.triangle = -1;
+      if (auto hit = sc.raycast(o, d, max_distance)) fill_hit(sc, *hit, h);
     }
   });
 }
@@ -167,15 +183,19 @@ DC_API dc_status dc_obstacle_add(dc_context* ctx, const dc_obstacle_desc* desc, 
   });
 }
 
-DC_API dc_status dc_obstacle_move(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw) {
-  return guarded(ctx, "dc_obstacle_move", [&] {
+DC_API dc_status dc_obstacle_set_pose(dc_context* ctx, dc_obstacle_id id, dc_vec3 centre, double yaw, dc_vec3 velocity) {
+  return guarded(ctx, "dc_obstacle_set_pose", [&] {
     require_finite(yaw, "yaw");
-    require_scene(ctx).obstacles().move(to_id(id), to_vec(centre, "centre"), yaw);
+    require_scene(ctx).obstacles().set_pose(to_id(id), to_vec(centre, "centre"), yaw, to_vec(velocity, "velocity"));
   });
 }
 
 DC_API dc_status dc_obstacle_remove(dc_context* ctx, dc_obstacle_id id) {
   return guarded(ctx, "dc_obstacle_remove", [&] { require_scene(ctx).obstacles().remove(to_id(id)); });
+}
+
+DC_API int32_t dc_obstacle_is_valid(const dc_context* ctx, dc_obstacle_id id) {
+  return ctx && ctx->scene && ctx->scene->obstacles().contains(to_id(id)) ? 1 : 0;
 }
 
 DC_API dc_status dc_obstacle_count(dc_context* ctx, int32_t* out_count) {
