@@ -122,7 +122,17 @@ Episode make_episode(const Context& probe, Rng& r, const StressOptions& opt, con
     const dc_vec3 through{aim.x + r.uni(-1, 1), aim.y + r.uni(-1, 1), aim.z};
     const double speed = r.uni(0.3, 1.0) * e.slowest_drone;
     e.fastest_obstacle = std::max(e.fastest_obstacle, speed);
-    d["obstacles"].push_back(crossing(r, through, speed, r.uni(1.0, opt.duration - 2)));
+    // The obstacle waits 7 m off its crossing point; where that is at a drone's start the
+    // scenario is refused (a drone may not start inside an obstacle), so draw it again.
+    nlohmann::json o;
+    for (int tries = 0; tries < 50; ++tries) {
+      o = crossing(r, through, speed, r.uni(1.0, opt.duration - 2));
+      const auto& w = o["waypoints"][0]["p"];
+      bool clear = true;
+      for (const auto& q : starts) clear &= std::hypot(w[0].get<double>() - q.x, w[1].get<double>() - q.y) > 2.0;
+      if (clear) break;
+    }
+    d["obstacles"].push_back(o);
   }
   return e;
 }

@@ -181,7 +181,11 @@ class Validator {
     size_t best_d = 0;
     for (const auto& k : scenario_keys()) {
       if (parent_of(k.path) != pattern || !k.renamed_to.empty()) continue;
-      const size_t d = edit_distance(key, leaf_of(k.path));
+      const std::string_view leaf = leaf_of(k.path);
+      size_t d = edit_distance(key, leaf);
+      // A key that is the start of a known one ("fov" of "fov_deg") is one edit away, whatever
+      // the length of the rest: that is the name the user meant more often than a short one.
+      if (key.size() >= 3 && leaf.size() >= 3 && (leaf.substr(0, key.size()) == key || std::string_view(key).substr(0, leaf.size()) == leaf)) d = std::min<size_t>(d, 1);
       if (!best || d < best_d) best = &k, best_d = d;
     }
     if (!best) return "";

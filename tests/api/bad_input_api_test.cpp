@@ -309,7 +309,7 @@ std::vector<Row> rows() {
       {"safety_filter_2", false, [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.filter = 2; }); },
        DC_ERROR_INVALID_ARGUMENT, {"filter", "0 or 1"}},
       {"safety_wrong_size", false, [](Ctx& x) { return safety_with(x, [](dc_safety_settings& s) { s.size = 7; }); },
-       DC_ERROR_INVALID_ARGUMENT, {"size"}},
+       DC_ERROR_BAD_SETTINGS, {"size"}},
       {"obstacle_velocity_nan", true,
        [](Ctx& x) {
          dc_obstacle_desc o = dc_default_obstacle_desc();

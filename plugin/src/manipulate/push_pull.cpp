@@ -69,6 +69,7 @@ std::vector<Vec2> free_segments(const scene::Scene& sc, std::span<const Vec3> ta
                                 const Vec3& origin, const Vec3& dir) {
   std::vector<Vec2> out;
   const Vec2 range = bounded_range(sc, c, origin, dir);
+  if (!std::isfinite(range.x()) || !std::isfinite(range.y())) return out;  // no direction: no line to walk
   double t = range.x();
   bool covered = false;  // whether [last segment end, t] is known free
   while (t <= range.y()) {
@@ -97,10 +98,13 @@ PushPullResult push_pull(const scene::Scene& sc, std::span<const Vec3> targets, 
                          const Vec3& origin, const Vec3& desired, const Vec3& previous) {
   if (free_margin(sc, targets, c, desired) >= 0) return {desired, PushPull::Unchanged};
   const Vec3 d = desired - origin;
-  if (d.norm() < kMinHalfLine) return {previous, PushPull::Blocked};
-  const Vec3 u = d / d.norm();
+  // stableNorm: a desired point 1e200 m away squares to infinity in norm(), u became zero and
+  // the walk along it never left its unbounded range.
+  const double len = d.stableNorm();
+  if (!(len >= kMinHalfLine && std::isfinite(len))) return {previous, PushPull::Blocked};
+  const Vec3 u = d / len;
   const Vec2 range = bounded_range(sc, c, origin, u);
-  if (range.y() < range.x()) return {previous, PushPull::Blocked};
+  if (range.y() < range.x() || !std::isfinite(range.x()) || !std::isfinite(range.y())) return {previous, PushPull::Blocked};
   // The distance to `previous` grows monotonically away from its projection on H, so the first
   // free point found walking outward on each side is the best one on that side.
   const double t_star = std::clamp((previous - origin).dot(u), range.x(), range.y());

@@ -189,7 +189,8 @@ OrientationResult solve_exact(const Vec3& eye, std::span<const Vec3> targets, st
   for (const Candidate& c : starts) scored.push_back({ev.error(c.yaw, c.tilt), c});
   std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Candidate> chosen;
-  for (const auto& [e, c] : scored) {
+  for (const auto& sc : scored) {
+    const Candidate& c = sc.second;  // not a structured binding: clang 14 cannot capture one
     const bool distinct = std::none_of(chosen.begin(), chosen.end(), [&](const Candidate& o) {
       return std::abs(wrap(o.yaw - c.yaw)) < kDistinctStart && std::abs(o.tilt - c.tilt) < kDistinctStart;
     });
