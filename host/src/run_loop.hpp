@@ -20,7 +20,7 @@ namespace sim = dronecine::sim;
 
 // Plans kept per drone for the top view: an hour of replanning drawn at once is unreadable
 // and would grow the run's memory without bound.
-constexpr size_t kDrawnPlans = 64;
+constexpr size_t kDrawnPlans = 24;
 
 struct RunDrone {
   std::string name;

@@ -59,7 +59,8 @@ struct Stat {
   int64_t n = 0;
 };
 
-// Count, mean and max exact; the median over a thinned subsample once past 65 536 values.
+// Count, mean and max exact; the median exact up to 2048 values, then over an evenly thinned
+// subsample of 1024-2048 of them: memory stays flat after about a minute at 30 Hz.
 class StreamStat {
  public:
   void add(double v);
@@ -68,7 +69,7 @@ class StreamStat {
  private:
   int64_t n_ = 0;
   double sum_ = 0, max_ = 0;
-  Thinned<double> sub_{1 << 16};
+  Thinned<double> sub_{2048};
 };
 
 // Per hazard kind, from the clearances dc_step reports each tick (safety_report.hpp).
@@ -110,8 +111,8 @@ class SampleLog {
   StreamStat track, plan_ms, smooth_ms, err_position, err_size, err_view;
   int plans = 0, framed = 0, visible_all = 0, hard = 0;
   double min_clearance = INFINITY;
-  Thinned<PlotPoint> plot;   // framed samples, for the framing-error plot
-  Thinned<dc_vec3> flown;    // positions, for the top view
+  Thinned<PlotPoint> plot{2048};  // framed samples, for the framing-error plot
+  Thinned<dc_vec3> flown{2048};   // positions, for the top view
   Thinned<dc_vec3> viewpoints{1024};  // each request's viewpoint where it changes, for the top view
   SafetyTally safety;        // radius and margin set when the drone is added
 

@@ -249,6 +249,9 @@ std::vector<double> frame_times(const ScenarioRun& run, double fps, double* used
 }
 
 nlohmann::json write_video(const Context& ctx, const ScenarioRun& run, const VideoOptions& o, const std::string& out_dir) {
+  for (const auto& d : run.drones())
+    if (!d.samples.empty() && d.samples.history().empty())
+      throw HostError("rendering the video: drone '" + d.name + "' kept no history (call samples.keep_history() before the run)");
   check_video_tools(o);
   FrameRenderer renderer(ctx, run, o);
   double fps = 30;

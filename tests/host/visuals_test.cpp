@@ -119,6 +119,7 @@ struct ShortRun {
     sc.doc["duration"] = duration;
     sc.doc["shots"] = nlohmann::json::array();
     run = std::make_unique<ScenarioRun>(ctx, sc, true);
+    for (auto& d : run->drones()) d.samples.keep_history();  // as `run --video` does: videos render every tick
     while (!run->finished()) run->tick();
   }
 };
