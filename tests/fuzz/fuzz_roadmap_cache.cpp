@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   file.append(reinterpret_cast<const char*>(data), size);
   const std::string path = fuzz::write_scratch(reinterpret_cast<const uint8_t*>(file.data()), file.size(), ".dcrm");
   try {
-    const roadmap::Roadmap map = roadmap::load_roadmap(path, scene_hash, params, bounds);
+    // No scene: the harness checks the spheres, never the visibility rows the rays would trace.
+    const roadmap::Roadmap map = roadmap::load_roadmap(path, scene_hash, params, bounds, nullptr);
     FUZZ_CHECK(map.spheres().size() <= static_cast<size_t>(params.max_spheres), "too many spheres");
     for (const auto& s : map.spheres()) {
       FUZZ_CHECK(s.radius > 0 && s.radius <= params.max_sphere_radius * (1 + 1e-9), "accepted radius %g", s.radius);
