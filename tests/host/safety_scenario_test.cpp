@@ -104,7 +104,7 @@ TEST(SafetyScenario, StressEpisodeDroneFlyingAtAnActorBrakes) {
   Context ctx;
   ScenarioRun run(ctx, sc, true);
   while (!run.finished()) run.tick();
-  const SafetyTally t = tally_safety(run.drones()[0], 0.2);
+  const SafetyTally t = tally_safety(run.drones()[0]);  // margin: the default 0.2 m
   EXPECT_EQ(t.contact_ticks(), 0);
   EXPECT_GE(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius);
   EXPECT_LT(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius + 0.5) << "the actor did come close";
