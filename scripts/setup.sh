@@ -11,7 +11,8 @@ PKGS=(build-essential cmake ninja-build ccache pkg-config git
       # Both are optional at run time (clear message / skipped test without them) but CI
       # installs them so those paths are tested: about 45 s and 25 s of apt-get here.
       ffmpeg chromium patchelf
-      nodejs)  # the AR.Drone interop suite runs node-ar-drone (tests/interop)
+      nodejs  # the AR.Drone interop suite runs node-ar-drone (tests/interop)
+      clang libclang-rt-14-dev)  # clang: the sanitizer + libFuzzer build (scripts/fuzz.sh)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -25,52 +25,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Stat {
-  double mean = 0, max = 0, median = 0;
-  int n = 0;
-};
-Stat stat_of(std::vector<double> v) {
-  Stat s;
-  s.n = static_cast<int>(v.size());
-  if (v.empty()) return s;
-  s.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-  s.max = *std::max_element(v.begin(), v.end());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  s.median = v[v.size() / 2];
-  return s;
-}
-nlohmann::json json_of(const Stat& s) { return {{"mean", s.mean}, {"median", s.median}, {"max", s.max}, {"samples", s.n}}; }
-
-void write_csv(const RunDrone& d, const std::string& file) {
-  std::ofstream out(file);
-  if (!out) throw HostError("cannot write " + file);
-  out << "t,x,y,z,vx,vy,vz,yaw,tilt,goal_x,goal_y,goal_z,mode,role,framing,plan_status,replanned,tracking_error,"
-         "clearance,err_position,err_size,err_view,targets_visible,cmd_roll,cmd_pitch,cmd_vz,cmd_yaw_rate\n";
-  char line[640];
-  for (const auto& s : d.samples) {
-    std::snprintf(line, sizeof line,
-                  "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f,%.4f,%.4f,%.4f,%s,%s,%d,%d,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.4f,%.4f\n",
-                  s.t, s.state.position.x, s.state.position.y, s.state.position.z, s.state.velocity.x, s.state.velocity.y,
-                  s.state.velocity.z, s.state.yaw, s.gimbal_tilt, s.out.goal.x, s.out.goal.y, s.out.goal.z,
-                  mode_name(s.out.mode), s.out.role == DC_ROLE_MASTER ? "master" : "slave", s.out.framing,
-                  s.out.plan_status, s.out.replanned, s.tracking_error, s.clearance, s.framing.position, s.framing.screen_size,
-                  s.framing.view_angle, s.targets_visible, s.out.command.roll, s.out.command.pitch,
-                  s.out.command.vertical_speed, s.out.command.yaw_rate);
-    out << line;
-  }
+nlohmann::json json_of(const StreamStat& st) {
+  const Stat s = st.stat();
+  return {{"mean", s.mean}, {"median", s.median}, {"max", s.max}, {"samples", s.n}};
 }
 
 void write_topview(const Context& ctx, ScenarioRun& run, const std::string& file) {
   TopView view(ctx, file, "Top view of the run");
   view.subtitle(run.doc().value("name", std::string()));
   for (size_t k = 0; k < run.targets().size(); ++k) {
-    const auto& t = run.targets()[k];
+    const auto& path = run.targets()[k].path.items();
     const Rgb c = actor_colour(static_cast<int>(k));
-    view.path(t.path, {c, 3, 0.8, {}});
-    if (t.path.empty()) continue;
-    view.mark(Symbol::Ring, t.path.front(), {c, 2, 1, {}}, 12);
-    view.mark(Symbol::Disc, t.path.back(), {c, 2, 1, {}}, 16);
-    view.label(t.path.back(), t.name, c);
+    view.path(path, {c, 3, 0.8, {}});
+    if (path.empty()) continue;
+    view.mark(Symbol::Ring, path.front(), {c, 2, 1, {}}, 12);
+    view.mark(Symbol::Disc, path.back(), {c, 2, 1, {}}, 16);
+    view.label(path.back(), run.targets()[k].name, c);
   }
   view.legend(Symbol::Line, {{90, 90, 90}, 3, 0.8, {}}, "actor walking (colour per actor)");
   if (run.obstacle_count() > 0) {
@@ -91,16 +61,12 @@ void write_topview(const Context& ctx, ScenarioRun& run, const std::string& file
     const Rgb c = drone_colour(static_cast<int>(k)), pale = lighter(c, 0.55);
     for (const auto& p : d.paths) view.path(p, {pale, 1.2, 1, {4, 3}});
     for (const auto& cv : d.curves) view.path(cv, {pale, 2, 1, {}});
-    std::vector<dc_vec3> flown;
-    for (const auto& s : d.samples) flown.push_back(s.state.position);
+    std::vector<dc_vec3> flown = d.samples.flown.items();
+    if (!d.samples.empty()) flown.push_back(d.samples.back().state.position);
     view.path(flown, {c, 2.5, 1, {}});
     if (flown.empty()) continue;
     view.mark(Symbol::Square, flown.front(), {c, 1, 1, {}}, 14);
-    for (size_t i = 0; i < d.samples.size(); ++i)  // each request's viewpoint, where it changes
-      if (d.samples[i].out.mode != DC_MODE_IDLE &&
-          (i == 0 || std::hypot(d.samples[i].out.viewpoint.x - d.samples[i - 1].out.viewpoint.x,
-                                d.samples[i].out.viewpoint.y - d.samples[i - 1].out.viewpoint.y) > 0.3))
-        view.mark(Symbol::Diamond, d.samples[i].out.viewpoint, {c, 2, 1, {}}, 13);
+    for (const auto& vp : d.samples.viewpoints.items()) view.mark(Symbol::Diamond, vp, {c, 2, 1, {}}, 13);
     view.mark(Symbol::Triangle, flown.back(), {c, 1, 1, {}}, 14);
     view.label(flown.front(), d.name, c);
     view.legend(Symbol::Line, {c, 2.5, 1, {}}, d.name + ": flown");
@@ -118,12 +84,11 @@ void write_plots(std::vector<RunDrone>& drones, const std::string& dir) {
     const auto& d = drones[k];
     Series pos{"screen position", {210, 60, 60}, {}, {}}, size{"size", {50, 90, 200}, {}, {}},
         view{"view angle", {40, 150, 70}, {}, {}};
-    for (const auto& s : d.samples)
-      if (s.framed) {
-        pos.x.push_back(s.t); pos.y.push_back(s.framing.position);
-        size.x.push_back(s.t); size.y.push_back(s.framing.screen_size);
-        view.x.push_back(s.t); view.y.push_back(s.framing.view_angle);
-      }
+    for (const auto& s : d.samples.plot.items()) {
+      pos.x.push_back(s.t); pos.y.push_back(s.position);
+      size.x.push_back(s.t); size.y.push_back(s.size);
+      view.x.push_back(s.t); view.y.push_back(s.view_angle);
+    }
     if (pos.x.empty()) continue;
     write_line_plot((fs::path(dir) / (d.name + "_framing_error.svg")).string(),
                     {"Framing error of " + d.name + " against its request", "time (s)",
@@ -178,6 +143,11 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   Context ctx;
   apply_planning(ctx, planning);
   ScenarioRun run(ctx, sc, quiet);
+  // Streamed as the run goes: an hour-long run never holds its samples.
+  for (auto& d : run.drones()) d.samples.stream_csv((fs::path(out_dir) / (d.name + "_trajectory.csv")).string());
+  // The video renders every tick after the run, so only then is the whole history kept.
+  if (video.wanted())
+    for (auto& d : run.drones()) d.samples.keep_history();
   const int w = sc.doc.value("shot_width", 640), h = sc.doc.value("shot_height", 360);
   std::printf("dronecine %s: scenario '%s'\n", dc_version_string(), sc.doc.value("name", scenario_path).c_str());
   std::printf("  roadmap    %s (%.0f ms)\n", run.roadmap_summary().c_str(), run.roadmap_ms());
@@ -217,45 +187,27 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   ctx.check(dc_safety_get(ctx.get(), &safety), "dc_safety_get");
   int contact = 0;
   for (auto& d : run.drones()) {
-    const SafetyTally st = tally_safety(d, safety.margin);
+    const SampleLog& log = d.samples;
+    const SafetyTally& st = tally_safety(d);
     contact += st.contact_ticks();
-    std::vector<double> ep, es, ev, track, plan_ms, smooth_ms;
-    double min_clear = INFINITY;
-    int plans = 0, framed = 0, visible_all = 0, hard = 0;
-    for (const auto& s : d.samples) {
-      if (s.framed) {
-        ep.push_back(s.framing.position);
-        es.push_back(s.framing.screen_size);
-        ev.push_back(s.framing.view_angle);
-        ++framed;
-        visible_all += s.targets_visible == s.out.framed_count;
-      }
-      if (s.tracking_error >= 0) track.push_back(s.tracking_error);
-      if (s.out.replanned) {
-        ++plans;
-        plan_ms.push_back(s.out.planning_ms);
-        smooth_ms.push_back(s.out.smoothing_ms);
-      }
-      hard += s.out.hard_conflicts > 0;
-      min_clear = std::min(min_clear, s.clearance);
-    }
     const std::string csv = (fs::path(out_dir) / (d.name + "_trajectory.csv")).string();
-    write_csv(d, csv);
-    const Stat trk = stat_of(track);
+    const Stat trk = log.track.stat();
+    const double min_clear = log.min_clearance;
     drones.push_back({{"name", d.name},
                       {"csv", csv},
-                      {"plans", plans},
-                      {"planning_ms", json_of(stat_of(plan_ms))},
-                      {"smoothing_ms", json_of(stat_of(smooth_ms))},
-                      {"tracking_error_m", json_of(trk)},
+                      {"plans", log.plans},
+                      {"planning_ms", json_of(log.plan_ms)},
+                      {"smoothing_ms", json_of(log.smooth_ms)},
+                      {"tracking_error_m", json_of(log.track)},
                       {"min_clearance_m", std::isfinite(min_clear) ? min_clear : -1.0},
-                      {"framing_error", {{"position", json_of(stat_of(ep))}, {"size", json_of(stat_of(es))}, {"view_angle", json_of(stat_of(ev))}}},
-                      {"framed_fraction_all_targets_visible", framed ? static_cast<double>(visible_all) / framed : 0.0},
-                      {"steps_with_hard_conflicts", hard},
+                      {"framing_error", {{"position", json_of(log.err_position)}, {"size", json_of(log.err_size)}, {"view_angle", json_of(log.err_view)}}},
+                      {"framed_fraction_all_targets_visible", log.framed ? static_cast<double>(log.visible_all) / log.framed : 0.0},
+                      {"steps_with_hard_conflicts", log.hard},
                       {"final_mode", mode_name(d.samples.empty() ? 0 : d.samples.back().out.mode)},
                       {"safety", safety_json(st)}});
     std::printf("  drone      %-8s %3d plans, tracking %.3f m mean / %.3f m max, min clearance %.2f m, framing err %.3f/%.3f/%.3f\n",
-                d.name.c_str(), plans, trk.mean, trk.max, min_clear, stat_of(ep).mean, stat_of(es).mean, stat_of(ev).mean);
+                d.name.c_str(), log.plans, trk.mean, trk.max, min_clear, log.err_position.stat().mean, log.err_size.stat().mean,
+                log.err_view.stat().mean);
     std::printf("  safety     %-8s %s\n", d.name.c_str(), safety_line(st).c_str());
   }
   report["safety"] = {{"margin_m", safety.margin}, {"horizon_s", safety.horizon}, {"contact_ticks", contact},

@@ -71,7 +71,6 @@ nlohmann::json crossing(Rng& r, const dc_vec3& through, double speed, double t_c
   if (kind == 2) o = {{"shape", "box"}, {"half_extents", {r.uni(0.2, 0.5), r.uni(0.2, 0.5), r.uni(0.2, 0.6)}}, {"yaw_deg", heading * 180 / 3.14159265358979323846}};
   o["waypoints"] = {{{"p", {a.x, a.y, a.z}}, {"t", 0.0}}, {{"p", {a.x, a.y, a.z}}, {"t", t0 + 1e-3}},
                     {{"p", {b.x, b.y, b.z}}, {"speed", speed}}};
-  o["speed"] = speed;  // for the episode's record; the scenario loader ignores it
   return o;
 }
 
@@ -298,7 +297,17 @@ Episode make_episode(const Context& probe, Rng& r, const StressOptions& opt, con
     const dc_vec3 through{aim.x + r.uni(-1, 1), aim.y + r.uni(-1, 1), aim.z};
     const double speed = r.uni(0.3, 1.0) * e.slowest_drone;
     e.fastest_obstacle = std::max(e.fastest_obstacle, speed);
-    d["obstacles"].push_back(crossing(r, through, speed, r.uni(1.0, opt.duration - 2)));
+    // The obstacle waits 7 m off its crossing point; where that is at a drone's start the
+    // scenario is refused (a drone may not start inside an obstacle), so draw it again.
+    nlohmann::json o;
+    for (int tries = 0; tries < 50; ++tries) {
+      o = crossing(r, through, speed, r.uni(1.0, opt.duration - 2));
+      const auto& w = o["waypoints"][0]["p"];
+      bool clear = true;
+      for (const auto& q : starts) clear &= std::hypot(w[0].get<double>() - q.x, w[1].get<double>() - q.y) > 2.0;
+      if (clear) break;
+    }
+    d["obstacles"].push_back(o);
   }
   return e;
 }
@@ -337,7 +346,7 @@ int stress(StressOptions opt) {
     int ep_contact = 0, ep_margin = 0, avoidable = 0, unfleeable = 0;
     nlohmann::json per = nlohmann::json::array();
     for (const auto& d : run.drones()) {
-      const SafetyTally t = tally_safety(d, ss.margin);
+      const SafetyTally t = tally_safety(d);
       ep_min = std::min(ep_min, t.min_clearance() - t.radius);
       ep_contact += t.contact_ticks();
       for (const auto& k : t.kind) ep_margin = std::max(ep_margin, k.under_margin);

@@ -49,25 +49,21 @@ int SafetyTally::worst_kind() const {
   return w;
 }
 
-SafetyTally tally_safety(const RunDrone& d, double margin) {
-  SafetyTally t;
-  t.radius = d.settings.radius;
-  t.margin = margin;
-  for (const auto& s : d.samples) {
-    ++t.ticks;
-    t.filtered += (s.out.safety_flags & DC_SAFETY_FILTERED) != 0;
-    t.dodging += (s.out.safety_flags & DC_SAFETY_DODGING) != 0;
-    t.escaping += (s.out.safety_flags & DC_SAFETY_ESCAPING) != 0;
-    for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k) {
-      const double c = s.out.clearance[k];
-      auto& tk = t.kind[k];
-      tk.min_clearance = std::min(tk.min_clearance, c);
-      tk.under_radius += c < t.radius;
-      tk.under_margin += c < t.radius + margin;
-    }
+void SafetyTally::add(const dc_drone_output& out) {
+  ++ticks;
+  filtered += (out.safety_flags & DC_SAFETY_FILTERED) != 0;
+  dodging += (out.safety_flags & DC_SAFETY_DODGING) != 0;
+  escaping += (out.safety_flags & DC_SAFETY_ESCAPING) != 0;
+  for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k) {
+    const double c = out.clearance[k];
+    auto& tk = kind[k];
+    tk.min_clearance = std::min(tk.min_clearance, c);
+    tk.under_radius += c < radius;
+    tk.under_margin += c < radius + margin;
   }
-  return t;
 }
+
+const SafetyTally& tally_safety(const RunDrone& d) { return d.samples.safety; }
 
 nlohmann::json safety_json(const SafetyTally& t) {
   nlohmann::json kinds = nlohmann::json::object();

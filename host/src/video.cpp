@@ -61,9 +61,10 @@ class Encoder {
 
 // The last sample at or before t (the first one before the recording starts).
 const Sample* sample_at(const RunDrone& d, double t) {
-  if (d.samples.empty()) return nullptr;
-  auto it = std::upper_bound(d.samples.begin(), d.samples.end(), t + 1e-9, [](double v, const Sample& s) { return v < s.t; });
-  return it == d.samples.begin() ? &*it : &*(it - 1);
+  const std::vector<Sample>& h = d.samples.history();
+  if (h.empty()) return nullptr;
+  auto it = std::upper_bound(h.begin(), h.end(), t + 1e-9, [](double v, const Sample& s) { return v < s.t; });
+  return it == h.begin() ? &*it : &*(it - 1);
 }
 
 struct Progress {
@@ -231,7 +232,7 @@ std::vector<std::vector<Image>> FrameRenderer::render(const std::vector<double>&
 
 std::vector<double> frame_times(const ScenarioRun& run, double fps, double* used_fps) {
   std::vector<double> ticks;
-  for (const auto& s : run.drones().front().samples) ticks.push_back(s.t);
+  for (const auto& s : run.drones().front().samples.history()) ticks.push_back(s.t);
   if (fps <= 0) {
     // The tick rate: the median tick (a flight's ticks jitter around its control rate).
     std::vector<double> dts;
@@ -248,6 +249,9 @@ std::vector<double> frame_times(const ScenarioRun& run, double fps, double* used
 }
 
 nlohmann::json write_video(const Context& ctx, const ScenarioRun& run, const VideoOptions& o, const std::string& out_dir) {
+  for (const auto& d : run.drones())
+    if (!d.samples.empty() && d.samples.history().empty())
+      throw HostError("rendering the video: drone '" + d.name + "' kept no history (call samples.keep_history() before the run)");
   check_video_tools(o);
   FrameRenderer renderer(ctx, run, o);
   double fps = 30;

@@ -48,7 +48,7 @@ Outcome fly(Scenario& sc) {
     out.min_gap = std::min(out.min_gap, std::sqrt((p.x() - cx) * (p.x() - cx) + (p.y() - y) * (p.y() - y) + (p.z() - dz) * (p.z() - dz)) - r);
     out.dodging += (run.drones()[0].samples.back().out.safety_flags & DC_SAFETY_DODGING) != 0;
   }
-  out.tally = tally_safety(run.drones()[0], 0.2);
+  out.tally = tally_safety(run.drones()[0]);  // margin: the default 0.2 m
   return out;
 }
 
@@ -104,7 +104,7 @@ TEST(SafetyScenario, StressEpisodeDroneFlyingAtAnActorBrakes) {
   Context ctx;
   ScenarioRun run(ctx, sc, true);
   while (!run.finished()) run.tick();
-  const SafetyTally t = tally_safety(run.drones()[0], 0.2);
+  const SafetyTally t = tally_safety(run.drones()[0]);  // margin: the default 0.2 m
   EXPECT_EQ(t.contact_ticks(), 0);
   EXPECT_GE(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius);
   EXPECT_LT(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius + 0.5) << "the actor did come close";
