@@ -177,7 +177,7 @@ bool escape_exists(const RunDrone& d, const Sample& from, const MovingHazard& h,
 // (empty: every contact of d was avoidable, or d had none). `avoidable` counts the others.
 nlohmann::json unfleeable_contacts(const ScenarioRun& run, const RunDrone& d, double target_radius, int& avoidable) {
   nlohmann::json out = nlohmann::json::array();
-  const auto& S = d.samples;
+  const auto& S = d.samples.history();
   const auto hazards = moving_hazards(run, target_radius);
   const double floor_z = run.doc()["scene"].value("floor_z", 0.0), ceiling_z = run.doc()["scene"].value("ceiling_z", 4.0);
   bool inside = false;
@@ -216,7 +216,7 @@ nlohmann::json unfleeable_contacts(const ScenarioRun& run, const RunDrone& d, do
 // The first tick a drone is inside its radius, and what it was doing in the second before:
 // the classification docs/safety.md tabulates (hazard kind, phase, whether the filter acted).
 nlohmann::json first_contact(const RunDrone& d) {
-  const auto& S = d.samples;
+  const auto& S = d.samples.history();
   for (size_t i = 0; i < S.size(); ++i) {
     int kind = -1;
     for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k)
@@ -339,6 +339,7 @@ int stress(StressOptions opt) {
     sc.doc = e.doc;
     Context ctx;
     ScenarioRun run(ctx, sc, true);
+    for (auto& d : run.drones()) d.samples.keep_history();  // contacts are classified from every tick
     while (!run.finished()) run.tick();
     dc_safety_settings ss = dc_default_safety_settings();
     ctx.check(dc_safety_get(ctx.get(), &ss), "dc_safety_get");
