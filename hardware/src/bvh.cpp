@@ -173,8 +173,9 @@ Eigen::Vector3d BvhClip::sample(int joint, double t, bool loop) const {
   const double d = duration();
   if (d <= 0) return position(joint, 0);
   t = loop ? t - d * std::floor(t / d) : std::clamp(t, 0.0, d);
-  const double f = t / frame_time_;
-  const int i = std::min(static_cast<int>(f), frames_ - 1);
+  double f = t / frame_time_;
+  if (!(f >= 0)) f = 0;  // NaN from an extreme frame time: the first frame, not UB
+  const int i = f >= frames_ - 1 ? frames_ - 1 : static_cast<int>(f);
   const double w = f - i;
   return (1 - w) * position(joint, i) + w * position(joint, std::min(i + 1, frames_ - 1));
 }

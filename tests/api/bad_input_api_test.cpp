@@ -212,10 +212,7 @@ std::vector<Row> rows() {
       // Enums from int32: no undefined behaviour, a clear status.
       {"status_name_minus_one", false,
        [](Ctx&) {
-         const int32_t v = -1;
-         dc_status s;
-         std::memcpy(&s, &v, sizeof s);
-         return std::strcmp(dc_status_name(s), "DC_STATUS_UNKNOWN") == 0 ? DC_OK : DC_ERROR_INTERNAL;
+         return std::strcmp(dc_status_name(-1), "DC_STATUS_UNKNOWN") == 0 ? DC_OK : DC_ERROR_INTERNAL;
        },
        DC_OK, {}},
       {"plan_status_name_minus_five", false,

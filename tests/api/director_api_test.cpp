@@ -299,7 +299,9 @@ TEST_P(DirectorApiModes, RemovingADroneInFlightLeavesTheOthersFlying) {
   EXPECT_EQ(dc_drone_get_path(ctx.c, s.drone, &pts, &n), DC_ERROR_UNKNOWN_ID);
   dc_last_error(ctx.c);
   s.tracked.erase(s.tracked.begin());
-  fly_for(s.tracked, 200);
+  // 400 steps (13 s): in asynchronous mode the replan after the removal lands when a loaded
+  // worker gets to it, and 200 steps were not always enough.
+  fly_for(s.tracked, 400);
   EXPECT_EQ(result_count(ctx.c), 1);
   const auto& o = output_of(ctx.c, other);
   EXPECT_GE(o.replans, 1);

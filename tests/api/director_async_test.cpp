@@ -156,7 +156,11 @@ TEST(DirectorAsync, NoRequestIsLostAcrossDronesAndThreads) {
   }
   settle(ctx.c, tracked);
   const auto st = stats(ctx.c);
-  EXPECT_GE(st.requested, 15);
+  // A request can replace its drone's previous one before that one's job was counted (seen
+  // once in 3 runs under load), so not every one of the 15 becomes a job; each drone's last
+  // one must (checked below).
+  EXPECT_GE(st.requested, 3);
+  EXPECT_LE(st.requested, 15);
   EXPECT_EQ(st.requested, st.adopted + st.superseded + st.discarded);
   EXPECT_EQ(st.discarded, 0) << "no drone was removed or held";
   for (const auto& t : tracked) {

@@ -250,9 +250,7 @@ struct Driver {
       }
       case 15: {
         const int32_t v = in.int32();
-        dc_status as_status;
-        std::memcpy(&as_status, &v, sizeof v);  // what a C caller passing an int does
-        FUZZ_CHECK(dc_status_name(as_status) != nullptr && dc_plan_status_name(v) != nullptr &&
+        FUZZ_CHECK(dc_status_name(v) != nullptr && dc_plan_status_name(v) != nullptr &&
                        dc_manipulation_kind_name(v) != nullptr,
                    "a name call returned NULL for %d", v);
         break;

@@ -111,7 +111,9 @@ double dijkstra(World& w, const FramingRequest& r) {
   dist[S] = 0;
   q.push({0, S});
   while (!q.empty()) {
-    auto [d, u] = q.top();
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in the lambda.
+    const double d = q.top().first;
+    const auto u = q.top().second;
     q.pop();
     if (d > dist[u]) continue;
     if (u == G) return d;

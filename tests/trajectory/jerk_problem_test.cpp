@@ -43,7 +43,8 @@ TEST_P(JerkSweep, MinimumOverJointDerivativesIsTheC4Spline) {
 
 // Banded: joint j's variables meet only those of joints j-1..j+1.
 TEST_P(JerkSweep, HessianCouplesOnlyNeighbouringJoints) {
-  const auto [n, seed, start] = GetParam();
+  const auto [n_, seed, start] = GetParam();
+  const int n = n_;  // clang 14 (the fuzz build) cannot capture a structured binding in a lambda
   const auto path = random_path(n, seed);
   const auto T = random_times(n, seed + 3);
   std::vector<PortalDisk> disks;

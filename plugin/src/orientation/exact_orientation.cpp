@@ -27,18 +27,18 @@ namespace {
 
 // Tilts within this of the interval count as inside it: the closed form's rounding.
 constexpr double kTiltSlack = 1e-12;  // radians
-// Coarse grid of starts for the least-error search: 12 yaws (30 degrees apart) times 4 tilts.
+// Coarse grid of starts for the least-error search: 24 yaws (15 degrees apart) times 7 tilts.
 // With the single-target poses, the best kLocalStarts distinct ones (kDistinctStart radians
-// apart) are refined: the brute-force property test found no basin these miss (24 x 7 grid
-// and 5 starts cost 2.4x the evaluations for a 0.1% lower mean error in bench_orientation).
-constexpr int kGridYaw = 12, kGridTilt = 4, kLocalStarts = 3;
+// apart) are refined: the brute-force property test found no basin these miss (a 12 x 4 grid
+// with 3 starts missed one in the clang build).
+constexpr int kGridYaw = 24, kGridTilt = 7, kLocalStarts = 5;
 constexpr double kDistinctStart = 0.1;
 // Initial simplex of a local search (radians).
 constexpr double kSimplexStep = 0.15;
 // Coarse stage of every start, then the fine stage (simplex and first compass step of a few
 // coarse cells) for the best kFineStarts.
 constexpr double kCoarseTolerance = 1e-3;
-constexpr int kCoarseIterations = 80, kFineStarts = 1;
+constexpr int kCoarseIterations = 80, kFineStarts = 2;
 // The least-error pose is refined to this (radians) at most: a billionth of a radian moves a
 // target ~1e-9 on screen, below anything the error could show; 1e-12 took 3x the evaluations.
 constexpr double kFineTolerance = 1e-9;
@@ -221,8 +221,8 @@ OrientationResult solve_exact(const Vec3& eye, std::span<const Vec3> targets, st
     if (distinct) chosen.push_back(c);
     if (static_cast<int>(chosen.size()) == kLocalStarts) break;
   }
-  // Every start is run down to a coarse tolerance; only the best is refined: the basins are
-  // told apart at 1e-3 rad, and refining every start cost 3x the evaluations.
+  // Every start is run down to a coarse tolerance; only the best two are refined: the basins
+  // are told apart at 1e-3 rad, and refining every start cost 3x the evaluations.
   std::vector<LocalResult> coarse;
   for (const Candidate& c : chosen) coarse.push_back(nelder_mead(ev, c, std::max(settings.epsilon, kCoarseTolerance), kCoarseIterations));
   std::sort(coarse.begin(), coarse.end(), [](const LocalResult& a, const LocalResult& b) { return a.error < b.error; });

@@ -153,7 +153,7 @@ void RayScene::occluded_many(const Vec3* a, const Vec3* b, size_t n, uint8_t* hi
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   RTCRay16 r;
-  int valid[kLanes];
+  alignas(64) int valid[kLanes];  // rtcOccluded16 reads the mask as one aligned 64-byte vector
   size_t lane_of[kLanes];
   int lanes = 0;
   auto flush = [&] {

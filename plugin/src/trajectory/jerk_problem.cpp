@@ -121,7 +121,9 @@ JerkProblem build_jerk_problem(const KeyMatrix& inputs, const std::vector<double
       for (int q = 0; q < L; ++q) p.A.coeffRef(global[static_cast<size_t>(r)], global[static_cast<size_t>(q)]) += Aloc(r, q);
     }
   }
-  p.A.makeCompressed();
+  // Eigen's makeCompressed reads past the index arrays of a 0 x 0 matrix (ASan).
+  if (vars > 0) p.A.makeCompressed();
+  else p.A = Eigen::SparseMatrix<double>(0, 0);
   return p;
 }
 
