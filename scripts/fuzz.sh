@@ -21,6 +21,8 @@ seconds="${DC_FUZZ_SECONDS:-20}"
 suite=1
 if [[ "${1:-}" == "--fuzz-only" ]]; then suite=0; shift; fi
 harnesses=("$@")
+# Every harness's replay (seeds + regression inputs) is in the sanitizer suite.
+all_harnesses=(navdata at tracker_udp tracker_text framing_library roadmap_cache scenario scene abi)
 if [[ ${#harnesses[@]} -eq 0 ]]; then
   harnesses=(navdata tracker_udp tracker_text framing_library scenario abi)
   # Open findings (2026-12-15, inputs in tests/fuzz/findings/): at (a decoded PCMD value
@@ -42,7 +44,7 @@ if [[ "${DC_SANITIZE_ALL:-0}" == "1" ]]; then
   suite_targets=(all)
   suite_regex='.'
 else
-  suite_targets=($(printf 'test_%s ' "${suites[@]}") $(printf 'replay_%s ' "${harnesses[@]}"))
+  suite_targets=($(printf 'test_%s ' "${suites[@]}") $(printf 'replay_%s ' "${all_harnesses[@]}"))
   suite_regex="^($(IFS='|'; echo "${suites[*]}")|fuzz_replay_.*)\$"
 fi
 if [[ $suite -eq 1 ]]; then
