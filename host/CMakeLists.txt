@@ -13,6 +13,8 @@ target_link_libraries(dronecine_sim ${_vis} Eigen3::Eigen nlohmann_json::nlohman
 
 # cairo draws every picture (text through fontconfig's DejaVu Sans, SVG and PNG output).
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# fontconfig directly only to release its caches at exit (draw.cpp).
+pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 # The host uses only the public C header (plus sim and hardware, which are host-side).
 # Everything but main.cpp is an object library, so tests/host can drive scenario runs the
 # way the CLI does (object files keep the self-registering subcommands).
@@ -21,7 +23,7 @@ list(FILTER DC_HOST_SOURCES EXCLUDE REGEX "/src/main\\.cpp$")
 add_library(dronecine_hostlib OBJECT ${DC_HOST_SOURCES})
 target_include_directories(dronecine_hostlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(dronecine_hostlib PRIVATE ${DC_WARNINGS})
-target_link_libraries(dronecine_hostlib PUBLIC dronecine dronecine_sim dronecine_hardware nlohmann_json::nlohmann_json PkgConfig::CAIRO Threads::Threads)
+target_link_libraries(dronecine_hostlib PUBLIC dronecine dronecine_sim dronecine_hardware nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::FONTCONFIG Threads::Threads)
 add_executable(dronecine-host ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
 target_compile_options(dronecine-host PRIVATE ${DC_WARNINGS})
 target_link_libraries(dronecine-host PRIVATE dronecine_hostlib)

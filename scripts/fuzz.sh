@@ -7,10 +7,12 @@
 # Any sanitizer report, broken invariant, slow input (> 10 s) or runaway allocation fails it.
 #
 # The sanitizer suite is a subset, to keep CI under its time on two cores: every module
-# suite of the plugin, the C ABI suite, the hardware and simulator suites and every fuzz
-# replay. Left out (they run in the plain build only): roadmap (a minute plain, several
-# sanitized), host (whole scenario runs, minutes plain), stress_small, interop, the C# and
-# package tests, samples_up_to_date. DC_SANITIZE_ALL=1 runs the whole suite sanitized.
+# suite of the plugin (roadmap included), the director, the C ABI suite, the hardware and
+# simulator suites, the host's bad-input table (host_bad_input) and every fuzz replay. Left out
+# (they run in the plain build only): the rest of the host suite (whole scenario runs: ten
+# minutes sanitized), stress_small and the stress replays (ten minutes and more sanitized),
+# interop, the C# and package tests, samples_up_to_date. DC_SANITIZE_ALL=1 runs the whole
+# suite sanitized (about 40 minutes on two loaded cores, 2026-12-19).
 # Then a ThreadSanitizer build runs the director's asynchronous suites (ctest -L async).
 #
 #   bash scripts/fuzz.sh                         # CI: sanitizer suite + 20-40 s per harness
@@ -39,13 +41,13 @@ fi
 start=$(date +%s)
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDC_FUZZ=ON \
   -DDC_BUILD_BENCH=OFF -DDC_BUILD_CSHARP=OFF "${launcher[@]}" >/dev/null
-suites=(api control coordinate framing framing_library geometry hardware manipulate orientation plan safety scene sim toric trajectory)
+suites=(api control coordinate director framing framing_library geometry hardware manipulate orientation plan roadmap safety scene sim toric trajectory)
 if [[ "${DC_SANITIZE_ALL:-0}" == "1" ]]; then
   suite_targets=(all)
   suite_regex='.'
 else
-  suite_targets=($(printf 'test_%s ' "${suites[@]}") $(printf 'replay_%s ' "${all_harnesses[@]}"))
-  suite_regex="^($(IFS='|'; echo "${suites[*]}")|fuzz_replay_.*)\$"
+  suite_targets=($(printf 'test_%s ' "${suites[@]}") test_host dronecine-host $(printf 'replay_%s ' "${all_harnesses[@]}"))
+  suite_regex="^($(IFS='|'; echo "${suites[*]}")|host_bad_input|fuzz_replay_.*)\$"
 fi
 if [[ $suite -eq 1 ]]; then
   cmake --build "$build" -j "$(nproc)" --target "${suite_targets[@]}" $(printf 'fuzz_%s ' "${harnesses[@]}")

@@ -10,8 +10,9 @@ active >= settle seconds; ticks where the safety layer acted are not separable f
 import csv, json, os, sys
 
 
-def main():
-    args = sys.argv[1:]
+def held_args(argv):
+    """SCENARIO.json OUT_DIR [--settle S] -> (settle, scenario, out, request times per drone)."""
+    args = list(argv)
     settle = 3.0
     if "--settle" in args:
         i = args.index("--settle")
@@ -24,6 +25,11 @@ def main():
     for e in sc.get("timeline", []):
         if "framing" in e or "sketch" in e or "hold" in e:
             events.setdefault(e.get("drone", first), []).append(e["t"])
+    return settle, sc, out, events
+
+
+def main():
+    settle, sc, out, events = held_args(sys.argv[1:])
     for d in sc["drones"]:
         name = d["name"]
         path = os.path.join(out, name + "_trajectory.csv")

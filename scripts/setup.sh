@@ -5,7 +5,7 @@ set -euo pipefail
 PKGS=(build-essential cmake ninja-build ccache pkg-config git
       libeigen3-dev libfcl-dev libembree-dev libassimp-dev coinor-libipopt-dev
       libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
-      libcairo2-dev fonts-dejavu-core
+      libcairo2-dev libfontconfig-dev fonts-dejavu-core
       mono-mcs mono-runtime libmono-system-core4.0-cil
       # run --video encodes with ffmpeg; the report.html test opens the page in chromium.
       # Both are optional at run time (clear message / skipped test without them) but CI

@@ -40,6 +40,13 @@ if(TARGET test_api)
   set_tests_properties(api_director PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR} LABELS async TIMEOUT 600)
 endif()
 
+# The host's bad-input table on its own, for the sanitizer suite (scripts/fuzz.sh): the whole
+# host suite runs whole scenarios and takes ten minutes sanitized; the plain build runs it all.
+if(TARGET test_host AND DC_SANITIZE)
+  add_test(NAME host_bad_input COMMAND test_host --gtest_brief=1 --gtest_filter=*HostBadInput*)
+  set_tests_properties(host_bad_input PROPERTIES WORKING_DIRECTORY ${CMAKE_BINARY_DIR} TIMEOUT 600)
+endif()
+
 # The interop suite's client, node-ar-drone, from the npm registry into the build folder.
 # Without node or the registry it is left out and the suite skips with the reason.
 if(TARGET test_interop)
@@ -84,8 +91,9 @@ set_tests_properties(stress_small PROPERTIES TIMEOUT 600)
 # fails on exit status 3 (a drone inside its radius with an escape it did not take). A few
 # seconds each. Seed 1 84 to seed 2 451: 2026-12-15's, fixed by the lagged-attitude model;
 # 1:348 to 3:422: contacts on 0c7c7f4, none once the filter owns the yaw while it binds; 3:47: a
-# contact with that alone, none with the standoff from moving actors.
-foreach(case IN ITEMS 1:84 1:211 1:268 1:389 1:477 2:9 2:127 2:140 2:196 2:200 2:451 1:348 1:468 3:235 3:409 3:422 3:47)
+# contact with that alone, none with the standoff from moving actors. 3:76 failed (exit status 1)
+# while dc_step refused two coincident framed targets; it holds the framing now.
+foreach(case IN ITEMS 1:84 1:211 1:268 1:389 1:477 2:9 2:127 2:140 2:196 2:200 2:451 1:348 1:468 3:235 3:409 3:422 3:47 3:76)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 seed)
   list(GET parts 1 episode)

@@ -75,7 +75,8 @@ namespace DroneCine.Smoke
                 var d = DirectorSettings.Default();
                 Assert.Near(d.MaxScreenX, 0.9, 1e-12, "default max screen x");
                 Assert.Near(d.FrustumFarClip, 40, 1e-12, "default far clip");
-                Assert.Near(d.DronePrediction, 1, 1e-12, "default drone prediction (last field)");
+                Assert.Near(d.DronePrediction, 1, 1e-12, "default drone prediction");
+                Assert.True(d.PlanFromMotion == 0, "replans start at rest by default (last field)");
                 d.PlannerThreads = 2;
                 d.Synchronous = 1;
                 ctx.DirectorSettings = d;
@@ -83,6 +84,45 @@ namespace DroneCine.Smoke
                 d.PlannerThreads = 99;
                 var e = Assert.Throws(Status.InvalidArgument, () => ctx.DirectorSettings = d, "99 threads");
                 Assert.True(e.Message.Contains("planner_threads"), "names the field: " + e.Message);
+            }
+        }
+
+        // Anticipation (docs/director.md): the horizon round-trips, a value outside [0, 10] s
+        // is refused by name, and with it on a drone framing walkers plans its goal ahead of
+        // where they are, along their velocity.
+        [Smoke] public static void AnticipationPlansAheadOfWalkingTargets()
+        {
+            using (var ctx = new Context())
+            {
+                var s = SceneSettings.Default();
+                s.HasFloor = 1;
+                s.FloorZ = 0;
+                ctx.LoadScene(Path.Combine(Program.Samples, "scenes/studio.obj"), s);
+                var d = ctx.DirectorSettings;
+                d.Synchronous = 1;
+                d.AnticipationHorizon = 11;
+                var e = Assert.Throws(Status.InvalidArgument, () => ctx.DirectorSettings = d, "11 s horizon");
+                Assert.True(e.Message.Contains("anticipation_horizon"), "names the field: " + e.Message);
+                var start = new DroneState();
+                start.Position = new Vec3(7, 1.2, 1.4);
+                var drone = ctx.AddDrone(start);
+                var walking = new Vec3(0.8, 0, 0);
+                var a = ctx.AddTarget(new Vec3(6, 7, 1.6), 0);
+                var b = ctx.AddTarget(new Vec3(8, 7, 1.6), 0);
+                var goals = new double[2];
+                for (int run = 0; run < 2; ++run)
+                {
+                    d.AnticipationHorizon = run == 0 ? 0 : 3;
+                    ctx.DirectorSettings = d;
+                    Assert.Near(ctx.DirectorSettings.AnticipationHorizon, d.AnticipationHorizon, 1e-12, "round trip");
+                    ctx.SetTargetPose(a, new Vec3(6, 7, 1.6), 0, walking);
+                    ctx.SetTargetPose(b, new Vec3(8, 7, 1.6), 0, walking);
+                    ctx.RequestFraming(drone, ViewRequest.Of(a, b));
+                    ctx.Step(1.0 / 30, new[] { new TrackedDrone(drone, start, 0) });
+                    goals[run] = ctx.StepResult(drone).Viewpoint.X;
+                }
+                // 0.8 m/s over the time to fly about 6 m at 1.2 m/s cruise: well over a metre.
+                Assert.True(goals[1] - goals[0] > 1.0, "planned ahead along +x: " + goals[0] + " -> " + goals[1]);
             }
         }
 

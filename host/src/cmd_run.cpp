@@ -136,7 +136,7 @@ nlohmann::json take_shots(const Context& ctx, ScenarioRun& run, const ShotReques
 }
 
 int run(const std::string& scenario_path, const std::string& out_dir, bool quiet, VideoOptions video,
-        const PlanningOption& planning, double settle) {
+        const PlanningOption& planning, double settle, double anticipation) {
   const HeldFramingTally settle_check(settle);  // a bad --settle fails before the simulation
   const auto t0 = std::chrono::steady_clock::now();
   check_video_tools(video);  // before the simulation, not after it
@@ -145,6 +145,7 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
   Context ctx;
   apply_planning(ctx, planning);
   ScenarioRun run(ctx, sc, quiet);
+  apply_anticipation(ctx, anticipation);  // over the scenario's, before the first step
   for (auto& d : run.drones()) d.held = HeldFramingTally(settle);
   run.set_lockstep(planning.mode == "lockstep");
   // Streamed as the run goes: an hour-long run never holds its samples.
@@ -207,6 +208,7 @@ int run(const std::string& scenario_path, const std::string& out_dir, bool quiet
                       {"min_clearance_m", std::isfinite(min_clear) ? min_clear : -1.0},
                       {"framing_error", {{"position", json_of(log.err_position)}, {"size", json_of(log.err_size)}, {"view_angle", json_of(log.err_view)}}},
                       {"held_framing", json_of(held, settle)},
+                      {"viewpoint_faster_than_drone_s", d.outpaced_s},
                       {"framed_fraction_all_targets_visible", log.framed ? static_cast<double>(log.visible_all) / log.framed : 0.0},
                       {"steps_with_hard_conflicts", log.hard},
                       {"final_mode", mode_name(d.samples.empty() ? 0 : d.samples.back().out.mode)},
@@ -259,7 +261,11 @@ const Register reg{{"run", "Run a scenario through the director and the simulato
                       auto planning = std::make_shared<PlanningOption>();
                       add_planning_options(app, *planning, "sync");
                       app.add_option("--settle", *settle, "held-framing statistics: seconds a request must be active (default 3)");
-                      return [path, out, quiet, video, planning, settle] { return run(*path, *out, *quiet, *video, *planning, *settle); };
+                      auto anticipation = std::make_shared<double>(-1);
+                      add_anticipation_option(app, *anticipation);
+                      return [path, out, quiet, video, planning, settle, anticipation] {
+                        return run(*path, *out, *quiet, *video, *planning, *settle, *anticipation);
+                      };
                     }}};
 
 }  // namespace

@@ -5,6 +5,7 @@
 // violations (docs/safety.md); episodes whose every contact had no escape at all (the
 // "unfleeable" rule below) are counted separately and named. Exit status 3 when a drone was
 // inside its radius in any other episode.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -80,8 +81,9 @@ nlohmann::json crossing(Rng& r, const dc_vec3& through, double speed, double t_c
 // A contact counts apart only when no escape existed: from the drone's recorded state at the
 // moment the hazard's current straight-line motion began (its last start or sudden turn, when
 // a constant-velocity prediction first showed where it was going), no full-thrust flight in
-// any of kFleeDirections constant directions keeps it outside its radius of the hazard's
-// actual motion until kFleeAfter seconds past the contact. The escape flies the simulator's
+// any of kFleeDirections constant directions keeps it outside its radius of every moving
+// hazard's actual motion (the one it touched and all the others: a flight out of one actor's
+// way into the other's is no escape) until kFleeAfter seconds past the contact. The escape flies the simulator's
 // airframe (its attitude lag from the recorded attitude, full tilt, drag, vertical speed) and
 // is generous to the drone (no walls but floor and ceiling, no speed cap, the full tilt where
 // the filter counts on brake_fraction of it), so an episode counted apart had no way out.
@@ -146,8 +148,9 @@ std::vector<std::pair<int, MovingHazard>> moving_hazards(const ScenarioRun& run,
 }
 
 // Whether some full-thrust escape from the drone's state at t_start keeps it outside `radius`
-// of h until t_end.
-bool escape_exists(const RunDrone& d, const Sample& from, const MovingHazard& h, double t_end, double floor_z, double ceiling_z) {
+// of every hazard in hs until t_end.
+bool escape_exists(const RunDrone& d, const Sample& from, const std::vector<const MovingHazard*>& hs, double t_end,
+                   double floor_z, double ceiling_z) {
   const auto& P = d.quad->params();
   const double r = d.settings.radius, yaw = from.state.yaw;
   const double lag = 1 - std::exp(-kFleeStep / P.attitude_time_constant);
@@ -168,7 +171,7 @@ bool escape_exists(const RunDrone& d, const Sample& from, const MovingHazard& h,
         v.z += (vert * P.max_vertical_speed - v.z) * (1 - std::exp(-kFleeStep / P.vertical_time_constant));
         p.x += v.x * kFleeStep, p.y += v.y * kFleeStep;
         p.z = std::clamp(p.z + v.z * kFleeStep, floor_z + r, ceiling_z - r);
-        clear = h.gap(p, t + kFleeStep) >= r;
+        for (const MovingHazard* h : hs) clear = clear && h->gap(p, t + kFleeStep) >= r;
       }
       if (clear) return true;
     }
@@ -207,10 +210,17 @@ nlohmann::json unfleeable_contacts(const ScenarioRun& run, const RunDrone& d, do
         --s;
       }
     }
-    if (h && !escape_exists(d, S[s], *h, S[i].t + kFleeAfter, floor_z, ceiling_z))
-      out.push_back({{"t", S[i].t}, {"kind", hazard_name(kind)}, {"motion_began_t", S[s].t}});
-    else
+    std::vector<const MovingHazard*> all;
+    for (const auto& [hk, mh] : hazards) all.push_back(&mh);
+    if (h && !escape_exists(d, S[s], all, S[i].t + kFleeAfter, floor_z, ceiling_z)) {
+      // Whether the rule of 2026-12-18, which checked the escape against the touched hazard
+      // alone, would have found one: reported, so a reclassification is visible.
+      const bool alone = escape_exists(d, S[s], {h}, S[i].t + kFleeAfter, floor_z, ceiling_z);
+      out.push_back({{"t", S[i].t}, {"kind", hazard_name(kind)}, {"motion_began_t", S[s].t},
+                     {"escape_from_it_alone", alone}});
+    } else {
       ++avoidable;
+    }
   }
   return out;
 }
@@ -358,7 +368,7 @@ int stress(StressOptions opt) {
   nlohmann::json episodes = nlohmann::json::array();
   int contact = 0, contact_unfleeable = 0, margin_eps = 0;
   double worst = INFINITY;
-  std::vector<int> named, named_unfleeable, failed;
+  std::vector<int> named, named_unfleeable, named_joint_only, failed;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = opt.only >= 0 ? opt.only : 0; i < (opt.only >= 0 ? opt.only + 1 : opt.episodes); ++i) {
     Rng r(static_cast<uint32_t>(opt.seed) * 7919u + static_cast<uint32_t>(i));
@@ -403,6 +413,12 @@ int stress(StressOptions opt) {
     }
     // Counted apart only when every contact of the episode had no escape (unfleeable_contacts).
     const bool apart = ep_contact > 0 && avoidable == 0 && unfleeable > 0;
+    // Counted apart only because an escape from the touched hazard alone ran into another one.
+    bool joint_only = false;
+    for (const auto& pd : per)
+      if (pd.contains("unfleeable"))
+        for (const auto& u : pd["unfleeable"]) joint_only = joint_only || u.value("escape_from_it_alone", false);
+    if (apart && joint_only) named_joint_only.push_back(i);
     (apart ? contact_unfleeable : contact) += ep_contact > 0;
     if (ep_contact > 0) (apart ? named_unfleeable : named).push_back(i);
     margin_eps += ep_margin > 0;
@@ -421,14 +437,19 @@ int stress(StressOptions opt) {
   const nlohmann::json summary = {{"episodes", ran}, {"seed", opt.seed}, {"duration_s", opt.duration},
                                   {"episodes_with_contact", contact}, {"unfleeable_contact_episodes", contact_unfleeable},
                                   {"episodes_inside_margin", margin_eps}, {"min_clearance_beyond_radius_m", worst},
-                                  {"contact_episodes", named}, {"unfleeable_episodes", named_unfleeable}, {"failed_episodes", failed},
+                                  {"contact_episodes", named}, {"unfleeable_episodes", named_unfleeable},
+                                  {"unfleeable_only_counting_every_hazard", named_joint_only}, {"failed_episodes", failed},
                                   {"seconds", secs}};
   out << nlohmann::json{{"summary", summary}, {"episodes", episodes}}.dump(1) << "\n";
   std::printf("stress: %d episodes (seed %d) in %.0f s: %d with a drone inside its radius, %d inside radius + margin, "
               "min clearance beyond radius %+.3f m; %d more with only unfleeable contacts\n",
               ran, opt.seed, secs, contact, margin_eps, worst, contact_unfleeable);
   for (int i : named) std::printf("  contact in episode %d\n", i);
-  for (int i : named_unfleeable) std::printf("  unfleeable contact in episode %d\n", i);
+  for (int i : named_unfleeable)
+    std::printf("  unfleeable contact in episode %d%s\n", i,
+                std::find(named_joint_only.begin(), named_joint_only.end(), i) != named_joint_only.end()
+                    ? " (an escape from the touched hazard alone existed: it ran into another)"
+                    : "");
   for (int i : failed) std::printf("  episode %d failed (the message above)\n", i);
   std::printf("wrote %s\n", opt.output.c_str());
   if (contact > 0) return kExitContact;

@@ -1,10 +1,13 @@
 #include "draw.hpp"
 
 #include <cairo-svg.h>
+#include <fontconfig/fontconfig.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
 
 #include "command.hpp"
 
@@ -14,6 +17,13 @@ namespace {
 
 // fontconfig resolves this to DejaVu Sans (fonts-dejavu-core), the font every picture uses.
 constexpr const char* kFamily = "DejaVu Sans";
+
+// cairo's font cache and fontconfig's configuration live until exit unless released;
+// LeakSanitizer reports them as leaks of every process that drew text.
+void release_font_caches() {
+  cairo_debug_reset_static_data();
+  FcFini();
+}
 
 void rgb(cairo_t* cr, Rgb c, double a) { cairo_set_source_rgba(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0, a); }
 
@@ -39,6 +49,8 @@ void Pen::use(const Stroke& s) {
 }
 
 void Pen::font(double size, bool bold) const {
+  static std::once_flag once;
+  std::call_once(once, [] { std::atexit(release_font_caches); });
   cairo_select_font_face(cr_, kFamily, CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr_, size);
 }

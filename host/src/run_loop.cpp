@@ -1,6 +1,7 @@
 #include "run_loop.hpp"
 
 #include "plan_explain.hpp"
+#include "planning.hpp"
 #include "roadmap_host.hpp"
 #include "safety_report.hpp"
 #include "scenario_keys.hpp"
@@ -76,6 +77,7 @@ ScenarioRun::ScenarioRun(const Context& ctx, const Scenario& sc, bool quiet, boo
   floor_z_ = info.floor_z;
   load_roadmap(quiet);
   apply_scenario_safety(ctx, d);
+  apply_scenario_director(ctx, d);
   if (d.contains("framings"))
     ctx.check(dc_framing_library_load(ctx.get(), sc.resolve(d["framings"].get<std::string>()).c_str()),
               "loading the framing library");
@@ -224,6 +226,7 @@ void ScenarioRun::fire(const nlohmann::json& e) {
     std::snprintf(name, sizeof name, "framing request at t = %.1f s", e.value("t", t_));
     d.request = name;
     d.warned_infeasible = false;
+    d.warned_outpaced = false;
   } else if (e.contains("sketch")) {
     const auto& s = e["sketch"];
     std::vector<dc_vec3> pts;
@@ -340,6 +343,23 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
                 d.request.c_str(), d.name.c_str(), out.framing_best_residual);
     d.warned_infeasible = true;
   }
+  if (out.mode == DC_MODE_FRAMING && out.viewpoint_speed > d.settings.max_speed) {
+    if (d.outpaced_since < 0) d.outpaced_since = t_;
+    d.outpaced_s += dt_;
+    if (!d.warned_outpaced && !d.request.empty() && t_ - d.outpaced_since >= kOutpacedWarnTime) {
+      std::printf("  warning    %s: %s: the targets move its viewpoint at %.2f m/s, faster than %s's %.2f m/s: the drone "
+                  "lags its shot (t = %.1f s)\n", d.name.c_str(), d.request.c_str(), out.viewpoint_speed, d.name.c_str(),
+                  d.settings.max_speed, t_);
+      d.warned_outpaced = true;
+    }
+  } else {
+    d.outpaced_since = -1;
+  }
+  const bool held = (out.safety_flags & DC_SAFETY_FRAMING_HELD) != 0;
+  if (held && !d.framing_held)
+    std::printf("  warning    %s at t = %.2f s: the two framed targets coincide; keeping the last viewpoint until they separate\n",
+                d.name.c_str(), t_);
+  d.framing_held = held;
   if (out.replanned) {
     const dc_vec3* pts = nullptr;
     int32_t count = 0;

@@ -41,7 +41,17 @@ struct RunDrone {
   std::vector<dc_vec2> framed_screen;
   std::string request;           // the current framing request, named for warnings
   bool warned_infeasible = false;
+  // The targets moving the viewpoint faster than the drone can fly (dc_drone_output's
+  // viewpoint_speed over max_speed): since when (-1: not now), warned for this request, and
+  // the run's total seconds (report.json).
+  double outpaced_since = -1;
+  bool warned_outpaced = false;
+  double outpaced_s = 0;
+  bool framing_held = false;     // the framed targets coincide (DC_SAFETY_FRAMING_HELD): warned on each start
 };
+// Seconds the viewpoint must outpace the drone before the run warns: a turn of the pair
+// swings the viewpoint fast for a moment without the drone losing the shot.
+constexpr double kOutpacedWarnTime = 0.5;
 
 struct RunTarget {
   std::string name;

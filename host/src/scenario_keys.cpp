@@ -76,6 +76,9 @@ const std::vector<KeySpec>& scenario_keys() {
       {.path = "safety.target_radius", .type = T::Number, .doc = "m, an actor's body radius", .def = "0.3", .lo = 0, .hi = 2},
       {.path = "safety.filter", .type = T::Bool, .doc = "the last-line filter shapes every command", .def = "true"},
 
+      {.path = "director", .type = T::Object, .doc = "dc_director_settings for the run (docs/director.md)"},
+      {.path = "director.anticipation_horizon", .type = T::Number, .doc = "s: framing goals are planned for the targets predicted over the drone's time to arrive, at most this far ahead; 0 plans for where they are (run --anticipation overrides)", .def = "0", .lo = 0, .hi = 10},
+
       {.path = "drones", .type = T::ObjectList, .doc = "camera drones", .required = true},
       {.path = "drones[].name", .type = T::String, .doc = "unique name", .def = "drone<index>"},
       {.path = "drones[].role", .type = T::String, .doc = "exactly one master", .def = "master", .choices = "master|slave"},

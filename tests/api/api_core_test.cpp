@@ -22,7 +22,7 @@ TEST(ApiCore, VersionAndStatusNames) {
   EXPECT_STREQ(dc_status_name(INT32_MIN), "DC_STATUS_UNKNOWN");
   EXPECT_STREQ(dc_plan_status_name(-1), "unknown");
   EXPECT_STREQ(dc_manipulation_kind_name(INT32_MAX), "unknown");
-  EXPECT_EQ(DC_ABI_VERSION, 6);
+  EXPECT_EQ(DC_ABI_VERSION, 8);
   EXPECT_EQ(dc_context_create(nullptr), DC_ERROR_NULL_ARGUMENT);
   dc_context_destroy(nullptr);  // accepted and ignored
 }

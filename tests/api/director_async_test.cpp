@@ -29,12 +29,17 @@ TEST(DirectorAsync, SettingsRoundTripAndBadValuesAreRefusedByName) {
   EXPECT_DOUBLE_EQ(s.frustum_far_clip, 40.0);
   s.replan_distance = 1.25;
   s.planner_threads = 3;
+  EXPECT_EQ(s.plan_from_motion, 0) << "replans start at rest by default";
+  s.plan_from_motion = 1;
+  s.anticipation_horizon = 1.5;
   ASSERT_EQ(dc_director_set_settings(ctx.c, &s), DC_OK) << dc_last_error(ctx.c);
   dc_director_settings back{};
   back.size = sizeof back;
   ASSERT_EQ(dc_director_get_settings(ctx.c, &back), DC_OK);
   EXPECT_DOUBLE_EQ(back.replan_distance, 1.25);
   EXPECT_EQ(back.planner_threads, 3);
+  EXPECT_EQ(back.plan_from_motion, 1);
+  EXPECT_DOUBLE_EQ(back.anticipation_horizon, 1.5) << "the last field: the layout's end reaches the core";
 
   auto bad = s;
   bad.planner_threads = 0;
@@ -45,9 +50,19 @@ TEST(DirectorAsync, SettingsRoundTripAndBadValuesAreRefusedByName) {
   EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(dc_last_error(ctx.c)).find("synchronous"), std::string::npos);
   bad = s;
+  bad.plan_from_motion = 2;
+  EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(dc_last_error(ctx.c)).find("plan_from_motion"), std::string::npos);
+  bad = s;
   bad.replan_distance = NAN;
   EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(dc_last_error(ctx.c)).find("replan_distance"), std::string::npos);
+  for (const double h : {-0.1, 10.5, static_cast<double>(NAN)}) {
+    bad = s;
+    bad.anticipation_horizon = h;
+    EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_INVALID_ARGUMENT) << h;
+    EXPECT_NE(std::string(dc_last_error(ctx.c)).find("anticipation_horizon"), std::string::npos);
+  }
   bad = s;
   bad.size = 8;
   EXPECT_EQ(dc_director_set_settings(ctx.c, &bad), DC_ERROR_BAD_SETTINGS);

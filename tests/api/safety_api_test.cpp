@@ -174,3 +174,54 @@ TEST(SafetyApi, HoldingDroneDodgesACapsuleWalkingThroughIt) {
   EXPECT_GE(min_gap, ds.radius) << "the capsule touched the drone";
   EXPECT_GE(min_gap, ds.radius + 0.1) << "and kept most of the margin";
 }
+
+// Two framed actors passing through one point (stress seed 3 episode 76: both random paths
+// clamped into the same corner) leave the Drone Toric Space without a camera position. The
+// step does not fail: the drone keeps its last viewpoint, the output carries the warning flag,
+// and the framing resumes once they separate.
+TEST(SafetyApi, CoincidentFramedTargetsHoldTheLastFramingWithAWarning) {
+  Ctx x;
+  auto sync = dc_default_director_settings();
+  sync.synchronous = 1;
+  ASSERT_EQ(dc_director_set_settings(x.c, &sync), DC_OK) << x.error();
+  dc_drone_state st{};
+  st.position = {0, -4, 1.5};
+  auto ds = dc_default_drone_settings();
+  dc_drone_id drone;
+  ASSERT_EQ(dc_drone_add(x.c, &ds, &st, &drone), DC_OK) << x.error();
+  dc_target_id a, b;
+  ASSERT_EQ(dc_target_add(x.c, {-1, 0, 1.6}, 0, &a), DC_OK);
+  ASSERT_EQ(dc_target_add(x.c, {1, 0, 1.6}, 0, &b), DC_OK);
+  auto v = dc_default_view_request();
+  v.targets[0] = a;
+  v.targets[1] = b;
+  ASSERT_EQ(dc_drone_request_framing(x.c, drone, &v), DC_OK) << x.error();
+  const dc_tracked_drone tracked{drone, st, 0};
+  const dc_drone_output* out = nullptr;
+  int32_t n = 0;
+  const auto step = [&] {
+    ASSERT_EQ(dc_step(x.c, 1.0 / 30, &tracked, 1), DC_OK) << x.error();
+    ASSERT_EQ(dc_step_results(x.c, &out, &n), DC_OK);
+    ASSERT_EQ(n, 1);
+  };
+  step();
+  EXPECT_EQ(out[0].safety_flags & DC_SAFETY_FRAMING_HELD, 0);
+  const dc_vec3 before = out[0].viewpoint;
+  // Both actors walk into one point and stand there.
+  for (dc_target_id t : {a, b}) ASSERT_EQ(dc_target_set_pose(x.c, t, {0, 0, 1.6}, 0, {0, 0, 0}), DC_OK) << x.error();
+  for (int i = 0; i < 10; ++i) {
+    step();
+    EXPECT_NE(out[0].safety_flags & DC_SAFETY_FRAMING_HELD, 0) << "step " << i;
+    EXPECT_DOUBLE_EQ(out[0].viewpoint.x, before.x);
+    EXPECT_DOUBLE_EQ(out[0].viewpoint.y, before.y);
+    EXPECT_DOUBLE_EQ(out[0].viewpoint.z, before.z);
+    for (double c : {out[0].command.roll, out[0].command.pitch, out[0].command.vertical_speed})
+      EXPECT_TRUE(std::isfinite(c) && std::abs(c) <= 1);
+  }
+  // Apart again: the framing follows them.
+  ASSERT_EQ(dc_target_set_pose(x.c, a, {-1.5, 0, 1.6}, 0, {0, 0, 0}), DC_OK);
+  ASSERT_EQ(dc_target_set_pose(x.c, b, {1.5, 0, 1.6}, 0, {0, 0, 0}), DC_OK);
+  step();
+  EXPECT_EQ(out[0].safety_flags & DC_SAFETY_FRAMING_HELD, 0);
+  EXPECT_TRUE(std::isfinite(out[0].viewpoint.x) && std::isfinite(out[0].viewpoint.y));
+}

@@ -6,6 +6,8 @@
 // frame, dc_step for 4 drones <= 1 ms median. docs/benchmarks.md has the measured table.
 #include <benchmark/benchmark.h>
 
+#include <optional>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -363,6 +365,31 @@ void BM_RepairMovedFrame(benchmark::State& st) {
   repair_counters(st, p, local_repair(p, p.current_assignment()));
 }
 
+// The same frames as the director does them now: the actors moved together, so each frame's
+// problem is the last one moved along (CoordinationProblem::moved: the regions' samples
+// tested against the master's frustum again, destinations and poses carried over where the
+// free part's centre stayed), then local repair. moved_share: frames that took that path.
+void BM_RepairMovedUpdate(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const auto d = settled(n);
+  const std::array<std::array<TargetPose, 2>, 2> poses{actors(0.02), actors(0.04)};
+  const Studio& w = studio();
+  std::optional<CoordinationProblem> cur = problem(d, poses[1]);
+  size_t i = 0;
+  double moved = 0, frames = 0;
+  for (auto _ : st) {
+    auto next = CoordinationProblem::moved(*cur, w.library, d, poses[i++ & 1], 2, w.scene.get(), {}, CoordinationSettings{});
+    moved += next.has_value();
+    ++frames;
+    if (!next) next = problem(d, poses[(i - 1) & 1]);
+    const auto r = local_repair(*next, next->current_assignment());
+    benchmark::DoNotOptimize(r.result.conflicts);
+    cur = std::move(next);
+  }
+  st.counters["moved_share"] = frames > 0 ? moved / frames : 0;
+  repair_counters(st, *cur, local_repair(*cur, cur->current_assignment()));
+}
+
 // The search alone on the same problem (candidates already built).
 void BM_RepairMovedSearch(benchmark::State& st) {
   const int n = static_cast<int>(st.range(0));
@@ -515,6 +542,29 @@ void BM_DirectorStep(benchmark::State& st) {
     track();
   }
 
+  // The per-frame orientation solves and static-clearance queries of the timed frames.
+  struct Tally {
+    double solves = 0, exact = 0, warm = 0, full_new = 0, full_scheduled = 0, full_refused = 0;
+    double clearance = 0, refreshes = 0, fallbacks = 0;
+  };
+  const auto tally = [&dir] {
+    Tally t;
+    dir.for_each_drone([&](director::Id, const director::Drone& d) {
+      for (const auto* m : {&d.camera_memo, &d.goal_memo, &d.asked_memo}) {
+        t.solves += m->counts.solves;
+        t.exact += m->counts.exact;
+        t.warm += m->counts.warm;
+        t.full_new += m->counts.full_new;
+        t.full_scheduled += m->counts.full_scheduled;
+        t.full_refused += m->counts.full_refused;
+      }
+      t.clearance += d.clearance_cache.stats().queries;
+      t.refreshes += d.clearance_cache.stats().refreshes;
+      t.fallbacks += d.clearance_cache.stats().fallbacks;
+    });
+    return t;
+  };
+  const Tally before = tally();
   double offset = 0, dir_x = 1;
   const double speed = 0.6;
   std::vector<double> frame_ms, frame_cpu_ms, coord_ms;
@@ -558,12 +608,24 @@ void BM_DirectorStep(benchmark::State& st) {
   st.counters["plan_ms_per_frame"] = frames > 0 ? plan_ms / frames : 0;
   st.counters["hard_per_frame"] = frames > 0 ? hard / frames : 0;
   st.counters["assignments"] = dir.coordination_stats().assignments;
+  st.counters["coordinations_moved"] = dir.coordination_stats().moved;
   double framing_slaves = 0;
   dir.for_each_drone([&](director::Id, const director::Drone& d) {
     framing_slaves += d.spec.role == director::Role::Slave && d.out.framing >= 0 && d.mode == director::Mode::Framing;
   });
   st.counters["slaves_framing"] = framing_slaves;
   st.counters["warmup_plan_ms"] = warm_plan_ms;
+  const Tally after = tally();
+  const double solves = std::max(1.0, after.solves - before.solves);
+  st.counters["orient_solves_per_frame"] = frames > 0 ? (after.solves - before.solves) / frames : 0;
+  st.counters["orient_exact_share"] = (after.exact - before.exact) / solves;
+  st.counters["orient_warm_share"] = (after.warm - before.warm) / solves;
+  st.counters["orient_full_new_share"] = (after.full_new - before.full_new) / solves;
+  st.counters["orient_full_scheduled_share"] = (after.full_scheduled - before.full_scheduled) / solves;
+  st.counters["orient_full_refused_share"] = (after.full_refused - before.full_refused) / solves;
+  const double queries = std::max(1.0, after.clearance - before.clearance);
+  st.counters["clearance_refresh_share"] = (after.refreshes - before.refreshes) / queries;
+  st.counters["clearance_fallback_share"] = (after.fallbacks - before.fallbacks) / queries;
   st.counters["plans_superseded"] = static_cast<double>(dir.planning_stats().superseded);
   st.SetLabel(std::string(walking ? "actors walking 0.6 m/s" : "actors standing") +
               (async ? ", async planning at 30 Hz" : ", synchronous planning") +
@@ -578,6 +640,7 @@ BENCHMARK(BM_InitialSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InitialAssignment)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InitialConstructionRoadmapCost)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMovedFrame)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RepairMovedUpdate)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMovedSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMasterViewFrame)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RepairMasterViewSearch)->DenseRange(2, 4)->Unit(benchmark::kMillisecond);

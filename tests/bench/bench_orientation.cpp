@@ -92,7 +92,7 @@ void BM_PerFrame(benchmark::State& s) {
   }
   int f = 0, since_full = 0;
   std::optional<orientation::WarmStart> ws;
-  double warm_frames = 0, extra = 0, n = 0;
+  double warm_frames = 0, exact_frames = 0, extra = 0, n = 0;
   for (auto _ : s) {
     const Frame& fr = frames[f];
     const bool full = !warm || !ws || ++since_full >= 15;
@@ -100,11 +100,15 @@ void BM_PerFrame(benchmark::State& s) {
     const auto r = orientation::solve_orientation(fr.eye, fr.targets, want, kCam, kTilt, {}, full ? nullptr : &*ws);
     ws = orientation::WarmStart{r.orientation, r.mean_screen_error};
     warm_frames += r.warm;
+    exact_frames += r.exact;
     extra += r.mean_screen_error - cold_error[f];
     ++n;
     if (++f == kFrames) f = 0, ws.reset();
   }
   s.counters["warm_share"] = warm_frames / n;
+  // Of the frames the closed form did not answer exactly: what the warm start is for.
+  s.counters["warm_share_inexact"] = n > exact_frames ? warm_frames / (n - exact_frames) : 0;
+  s.counters["exact_share"] = exact_frames / n;
   s.counters["extra_error"] = extra / n;
   s.SetItemsProcessed(s.iterations());
 }

@@ -192,15 +192,21 @@ void BM_Framing(benchmark::State& st, plan::Metric metric, Queries set) {
   latency.report(st);
   st.counters["queries"] = static_cast<double>(queries.size());
   // Outside the timed loop: mean optimal cost over the heuristic at the start.
-  double ratio = 0;
-  int n = 0;
+  // cost_mean and max_query_expansions (over the query set, once each) let runs of two
+  // builds be compared: equal plans give equal figures to the last digit.
+  double ratio = 0, cost = 0, most = 0;
+  int n = 0, costed = 0;
   for (auto r : queries) {
     r.metric = metric;
     const plan::Path p = w.planner.plan_framing({w.map, w.tags, *w.scene}, r);
     const double bound = start_bound(w, r);
     if (p.found() && bound > 0) ratio += p.cost / bound, ++n;
+    if (p.found()) cost += p.cost, ++costed;
+    most = std::max(most, static_cast<double>(p.expansions));
   }
   st.counters["cost_per_bound"] = n > 0 ? ratio / n : 0;
+  st.counters["cost_mean"] = costed > 0 ? cost / costed : 0;
+  st.counters["max_query_expansions"] = most;
 }
 
 void BM_Sketch(benchmark::State& st) {
@@ -219,6 +225,15 @@ void BM_Sketch(benchmark::State& st) {
   }
   counters(st, w, nodes, found, plans, expansions);
   latency.report(st);
+  double cost = 0, most = 0;
+  int costed = 0;
+  for (const auto& sketch : w.sketches) {
+    const plan::Path p = w.planner.plan_sketch({w.map, w.tags, *w.scene}, sketch, {});
+    if (p.found()) cost += p.cost, ++costed;
+    most = std::max(most, static_cast<double>(p.expansions));
+  }
+  st.counters["cost_mean"] = costed > 0 ? cost / costed : 0;
+  st.counters["max_query_expansions"] = most;
 }
 
 // Build time per sphere should stay flat across the scenes (visibility is traced later, by

@@ -211,14 +211,27 @@ TEST(Fly, DefaultScenarioFliesThroughTheDirectorOnLoopback) {
   // 7.5 s of Flying: the scenario's first request (t = 0) throughout, before its t = 8 one.
   EmulatedFlight f("default.json", "fly", 7.5);
   ASSERT_EQ(f.emulators.size(), 1u);
-  expect_clean_flight(f, 1.0 / 6);
+  expect_clean_flight(f, 1.0 / 8);  // 40 of 376
+}
+
+// dc_director_settings.plan_from_motion: every replan's curve starts with the drone's velocity
+// and acceleration, so the full-tilt braking after replans goes (40 -> 23 of 376: what remains
+// is the first plan's own reversal, which starts at rest, and the turn after the 2.82 s
+// replan, 13 ticks). The drone closes on its viewpoint more slowly (4.87 m left, not 3.43).
+TEST(Fly, DefaultScenarioFliesFromTheDronesMotion) {
+  EmulatedFlight f("default.json", "fly_motion", 7.5);
+  dc_director_settings s = dc_default_director_settings();
+  ASSERT_EQ(dc_director_get_settings(f.ctx.get(), &s), DC_OK);
+  s.plan_from_motion = 1;
+  ASSERT_EQ(dc_director_set_settings(f.ctx.get(), &s), DC_OK) << dc_last_error(f.ctx.get());
+  expect_clean_flight(f, 1.0 / 12);
 }
 
 // The emulator's standalone first-order airframe (`fly --emulate --first-order-airframe`).
 TEST(Fly, DefaultScenarioFliesOnTheFirstOrderAirframeToo) {
   EmulatedFlight f("default.json", "fly_first_order", 7.5, /*first_order=*/true);
   ASSERT_EQ(f.emulators.size(), 1u);
-  expect_clean_flight(f, 1.0 / 6);
+  expect_clean_flight(f, 1.0 / 8);  // 39 of 376
 }
 
 TEST(Fly, TwoDroneScenarioFliesThroughTheDirectorOnLoopback) {
@@ -228,5 +241,5 @@ TEST(Fly, TwoDroneScenarioFliesThroughTheDirectorOnLoopback) {
   EXPECT_NE(f.emulators[0]->at_port(), f.emulators[1]->at_port());
   EXPECT_NE(f.emulators[0]->navdata_port(), f.emulators[1]->navdata_port());
   // The master's paths reverse at two replans here (the start links to a portal behind it).
-  expect_clean_flight(f, 1.0 / 3);
+  expect_clean_flight(f, 1.0 / 4);  // cam1 74 of 376
 }

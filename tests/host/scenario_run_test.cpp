@@ -153,6 +153,67 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
   EXPECT_GE(checked, 3) << "the scenario replans in flight along the way it flies";
 }
 
+// dc_director_settings.plan_from_motion (host --plan-from-motion): each replan in flight
+// starts its curve with the drone's velocity, so the new curve leaves the way the drone flies
+// (at rest it may leave at any angle: 58-169 degrees in the emulated flight) and the drone
+// tracks it closely: mean 0.067 -> 0.018 m, max 0.30 -> 0.23 m in this run. Where that curve's
+// turn would leave free space the plan starts at rest; nothing comes closer than the radius.
+TEST(ScenarioRun, ReplansFromTheDronesMotionLeaveAlongItsVelocity) {
+  const Scenario sc = sample_scenario("default.json", "from_motion");
+  Context ctx;
+  PlanningOption o;
+  o.mode = "sync";
+  o.from_motion = true;
+  apply_planning(ctx, o);
+  ScenarioRun run(ctx, sc, true);
+  run_to_end(run);
+  const RunDrone& d = run.drones().front();
+  const std::vector<Sample>& samples = d.samples.history();
+  int in_flight = 0, at_rest = 0;
+  size_t curve = 0;
+  for (const Sample& s : samples) {
+    EXPECT_GT(s.clearance, d.settings.radius - 0.05) << "t=" << s.t;
+    if (!s.out.replanned) continue;
+    const std::vector<dc_vec3>& c = d.curves.at(curve++);
+    const double v = std::hypot(s.state.velocity.x, s.state.velocity.y, s.state.velocity.z);
+    if (v < 0.3 || c.size() < 3) continue;
+    const dc_vec3 a = c[0], b = c[2];
+    const double len = dist(a, b);
+    ++in_flight;
+    if (len < 1e-3) {  // started at rest: its first segments would have left free space
+      ++at_rest;
+      continue;
+    }
+    const double cos_turn =
+        ((b.x - a.x) * s.state.velocity.x + (b.y - a.y) * s.state.velocity.y + (b.z - a.z) * s.state.velocity.z) / (len * v);
+    EXPECT_GT(cos_turn, std::cos(5 * M_PI / 180)) << "replan at t=" << s.t << " leaves " << std::acos(std::min(1.0, cos_turn)) * 180 / M_PI << " deg off";
+  }
+  EXPECT_GE(in_flight, 10) << "the scenario replans in flight";
+  // Three replans (10.3-11.3 s, while the capsule crosses) start at rest: the first segments
+  // of their curve from the motion did not stay clear.
+  EXPECT_LE(at_rest, 3);
+  const Track t = tracking(d);
+  EXPECT_LT(t.mean, 0.035);
+  EXPECT_LT(t.max, 0.25);
+}
+
+// four_drones.json from the drones' motion: a start state once made the durations re-timing
+// settled on singular for the C4 system, and dc_step failed with DC_ERROR_DEGENERATE at
+// about 6 s. That plan now falls back to the curve at rest; the run ends and no drone is ever
+// inside its radius.
+TEST(ScenarioRun, FourDronesFromTheirMotionRunToTheEnd) {
+  const Scenario sc = sample_scenario("four_drones.json", "from_motion4");
+  Context ctx;
+  PlanningOption o;
+  o.mode = "sync";
+  o.from_motion = true;
+  apply_planning(ctx, o);
+  ScenarioRun run(ctx, sc, true);
+  ASSERT_NO_THROW(run_to_end(run));
+  for (const RunDrone& d : run.drones())
+    for (const Sample& s : d.samples.history()) ASSERT_GT(s.clearance, d.settings.radius) << d.name << " t=" << s.t;
+}
+
 TEST(ScenarioRun, ReplansAroundAnObstacleThatMovesOntoThePath) {
   Scenario sc = sample_scenario("default.json", "obstacle");
   auto& doc = sc.doc;
@@ -239,3 +300,35 @@ TEST_P(MultiDrone, NoHardConflictAtAnyFrame) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Scenarios, MultiDrone, ::testing::Values("two_drones.json", "three_drones.json", "four_drones.json"));
+
+// Anticipation from a scenario (docs/host.md): director.anticipation_horizon reaches the
+// library, a value outside [0, 10] s is refused naming the key, and where the actors run
+// faster than the drone flies (run_stop_turn: 2.5 and 2.0 m/s, the drone 1.5 m/s) the
+// director reports the viewpoint outpacing the drone and the run counts it.
+TEST(ScenarioRun, AnticipationFromTheScenarioAndAViewpointFasterThanTheDrone) {
+  Scenario sc = sample_scenario("run_stop_turn.json", "anticipation");
+  sc.doc["duration"] = 6.0;
+  sc.doc["director"] = {{"anticipation_horizon", 2.0}};
+  {
+    Scenario bad = sc;
+    bad.doc["director"]["anticipation_horizon"] = 11.0;
+    Context ctx;
+    try {
+      ScenarioRun run(ctx, bad, true);
+      ADD_FAILURE() << "an 11 s horizon was accepted";
+    } catch (const HostError& e) {
+      EXPECT_NE(std::string(e.what()).find("anticipation_horizon"), std::string::npos) << e.what();
+    }
+  }
+  Context ctx;
+  ScenarioRun run(ctx, sc, true);
+  dc_director_settings s = dc_default_director_settings();
+  ASSERT_EQ(dc_director_get_settings(ctx.get(), &s), DC_OK);
+  EXPECT_DOUBLE_EQ(s.anticipation_horizon, 2.0);
+  run_to_end(run);
+  const RunDrone& d = run.drones().front();
+  double fastest = 0;
+  for (const Sample& x : d.samples.history()) fastest = std::max(fastest, x.out.viewpoint_speed);
+  EXPECT_GT(fastest, d.settings.max_speed) << "the runners move the viewpoint faster than the drone";
+  EXPECT_GT(d.outpaced_s, kOutpacedWarnTime);
+}

@@ -1,6 +1,7 @@
 // Planners: A* optimality, collision-freedom, statuses, dynamic invalidation, sketch loops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <queue>
 #include <random>
@@ -169,6 +170,31 @@ TEST_P(RandomGraphs, AStarWithEuclideanHeuristicEqualsDijkstra) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomGraphs, ::testing::Range(1, 9));
+
+// The open list must pop in (priority, state id) order, as the pairs in std::priority_queue
+// did: the expansion order, and so which of two equal-cost paths is returned, depends on it.
+TEST(SearchSpace, OpenListPopsInPriorityThenIdOrderWithDecreasesAndTies) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> pick(0, 499), level(0, 30);  // few levels: many ties
+  SearchSpace ws;
+  for (int round = 0; round < 3; ++round) {  // reuse across resets, as the planners do
+    ws.reset(500);
+    std::map<int, double> best;
+    for (int k = 0; k < 3000; ++k) {
+      const int i = pick(rng);
+      const double f = level(rng) * 0.25;
+      if (ws.relax(static_cast<size_t>(i), f, -1, f)) best[i] = f;
+      EXPECT_EQ(ws.g(static_cast<size_t>(i)), best[i]);
+    }
+    std::vector<std::pair<double, int>> want;
+    for (auto [i, f] : best) want.push_back({f, i});
+    std::sort(want.begin(), want.end());
+    std::vector<std::pair<double, int>> got;
+    for (int64_t i = ws.pop(); i >= 0; i = ws.pop()) got.push_back({ws.g(static_cast<size_t>(i)), static_cast<int>(i)});
+    EXPECT_EQ(got, want);
+    for (auto [f, i] : want) EXPECT_TRUE(ws.closed(static_cast<size_t>(i)));
+  }
+}
 
 // ---- framing mode on the studio ---------------------------------------------------------------
 class FramingSweep : public ::testing::TestWithParam<std::tuple<int, Metric>> {};

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "common/error.hpp"
 #include "common/hash.hpp"
 #include "roadmap/dynamic_tags.hpp"
+#include "roadmap/parallel.hpp"
 #include "roadmap/roadmap.hpp"
 #include "roadmap/roadmap_cache.hpp"
 #include "scene/obstacles.hpp"
@@ -28,6 +30,9 @@ using geometry::Vec3;
 namespace {
 
 using dctest::load_sample_scene;
+
+// static_clearance is 0 inside a closed part of the mesh, whatever the cap.
+double inside_or(bool inside, double cap) { return inside ? 0.0 : cap; }
 
 BuildParams fast_params(uint64_t seed = 1) {
   BuildParams p;
@@ -63,6 +68,37 @@ TEST_F(Studio, EverySphereClearanceHoldsByAnIndependentFclCheck) {
         << "sphere at " << s.centre.transpose() << " r " << s.radius;
     EXPECT_GE(s.radius, map_->params().min_sphere_radius);
     EXPECT_LE(s.radius, map_->params().max_sphere_radius);
+  }
+}
+
+// The sampler asks FCL for the clearance only up to where its radius is clamped anyway
+// (Scene::static_clearance_within): below the cap the value must be the uncapped one bit for
+// bit, above it about the cap, and so every sphere's radius is the uncapped formula's.
+TEST_F(Studio, CappedClearanceIsTheClearanceBelowTheCapBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto& b = scene_->bounds();
+  int below = 0, above = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p = b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
+    const double full = scene_->static_clearance(p);
+    for (double cap : {0.2, 0.7, 2.35 + 1e-6, 6.0}) {
+      const double capped = scene_->static_clearance_within(p, cap);
+      if (full < cap) {
+        EXPECT_EQ(capped, full) << "at " << p.transpose() << " cap " << cap;
+        ++below;
+      } else {
+        EXPECT_NEAR(capped, inside_or(scene_->inside_static(p), cap), 1e-12) << "at " << p.transpose() << " cap " << cap;
+        ++above;
+      }
+    }
+  }
+  EXPECT_GT(below, 1000);
+  EXPECT_GT(above, 1000);
+  const BuildParams& prm = map_->params();
+  for (const Sphere& s : map_->spheres()) {
+    const double d = std::min(scene_->static_clearance(s.centre), b.inner_distance(s.centre));
+    EXPECT_EQ(s.radius, std::min(d - prm.drone_radius, prm.max_sphere_radius)) << "sphere at " << s.centre.transpose();
   }
 }
 
@@ -252,6 +288,24 @@ TEST_P(Determinism, SameSeedSameRoadmapWhateverTheThreadCount) {
   EXPECT_EQ(a.node_count(), b.node_count());
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, Determinism, ::testing::Values(1u, 2u, 99u));
+
+// The sampler's pool: every index of every batch runs exactly once, whichever thread takes
+// it, and an exception in a body reaches the caller, after which the pool still works.
+TEST(WorkerPool, EveryIndexOnceAcrossManyBatchesAndErrorsReachTheCaller) {
+  WorkerPool pool(3);
+  for (int batch = 0; batch < 400; ++batch) {
+    const int n = 1 + batch % 130;
+    std::vector<std::atomic<int>> hits(n);
+    pool.for_each(n, [&](int64_t i) { hits[i].fetch_add(1); });
+    for (int i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 1) << "batch " << batch << " index " << i;
+  }
+  EXPECT_THROW(pool.for_each(64, [](int64_t i) {
+    if (i == 17) fail(Status::Internal, "index 17");
+  }), Error);
+  std::atomic<int64_t> sum{0};
+  pool.for_each(100, [&](int64_t i) { sum += i; });
+  EXPECT_EQ(sum.load(), 4950);
+}
 
 TEST(RoadmapParams, BadValuesAreRefusedByName) {
   auto sc = load_sample_scene("studio.obj");

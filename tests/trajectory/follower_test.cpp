@@ -1,7 +1,10 @@
 // Arc-length reparametrisation and the time-free following of section 6.4.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <string>
 
 #include "common/error.hpp"
 #include "sample_paths.hpp"
@@ -154,6 +157,75 @@ TEST(Follower, BendsAreTakenAtTheSpeedMaxAccelerationAllows) {
   EXPECT_LT(worst_centripetal, 1.1 * s.max_acceleration);
   EXPECT_LT(slowest_in_bend, 0.6);
   EXPECT_GT(top_after, 0.85) << "back at the asked 0.9 m/s after the bend";
+}
+
+// The profile as it was first built: a sample every 2 cm of arc length, each found by
+// inverting s(t). The follower now samples in curve time inside the arc-length table's
+// intervals (no inversion, 0.1-1 ms less per replan inside dc_step); the caps must not move.
+std::vector<double> reference_profile(const ArcLength& arc, const FollowSettings& s, double& step) {
+  const double L = arc.length();
+  const int n = std::max(2, static_cast<int>(std::ceil(L / 0.02)));
+  step = L / n;
+  std::vector<Vec3> pts(static_cast<size_t>(n + 1));
+  for (int k = 0; k <= n; ++k) pts[static_cast<size_t>(k)] = arc.point(k * step);
+  std::vector<double> v(static_cast<size_t>(n + 1), s.max_speed);
+  for (int k = 1; k < n; ++k) {
+    const Vec3 &a = pts[static_cast<size_t>(k - 1)], &b = pts[static_cast<size_t>(k)], &c = pts[static_cast<size_t>(k + 1)];
+    const double den = (b - a).norm() * (c - b).norm() * (a - c).norm();
+    const double kappa = den > 0 ? 2 * (b - a).cross(c - a).norm() / den : 0.0;
+    if (kappa > 0) v[static_cast<size_t>(k)] = std::min(s.max_speed, std::sqrt(s.max_acceleration / kappa));
+  }
+  v[0] = v[1];
+  v[static_cast<size_t>(n)] = v[static_cast<size_t>(n - 1)];
+  for (int k = n - 1; k >= 0; --k)
+    v[static_cast<size_t>(k)] = std::min(v[static_cast<size_t>(k)], std::sqrt(v[static_cast<size_t>(k + 1)] * v[static_cast<size_t>(k + 1)] + 2 * s.max_acceleration * step));
+  return v;
+}
+
+// Against the 2 cm arc-length profile, on the bend test's path, random paths (3-40 segments),
+// one starting with a velocity away from its path, and a tight zigzag: the same grid, and
+// every cap within 1 per mille where the curve does not nearly reverse (the samples sit where
+// the inverted s(t) puts them, within the Hermite's error of the exact arc length).
+TEST(Follower, TheBendProfileMatchesTheArcLengthSampledOne) {
+  std::vector<std::shared_ptr<const PiecewiseQuintic>> curves;
+  const std::vector<Vec3> bend = {{0, 0, 1}, {0, 2, 1}, {0.3, 2.2, 1}, {0.6, 0.5, 1}, {2, 0, 1}};
+  curves.push_back(std::make_shared<const PiecewiseQuintic>(smooth(bend, {}, SmoothSettings{}).curve));
+  const std::vector<Vec3> zigzag = {{0, 0, 1}, {0.4, 0.1, 1}, {0, 0.2, 1}, {0.4, 0.3, 1}, {0, 0.4, 1}, {0.4, 0.5, 1.2}};
+  curves.push_back(std::make_shared<const PiecewiseQuintic>(smooth(zigzag, {}, SmoothSettings{}).curve));
+  for (const int n : {3, 10, 40})
+    for (const unsigned seed : {1u, 2u, 7u}) curves.push_back(curve_for(n, seed));
+  {
+    const auto p = random_path(8, 5);
+    SmoothSettings ss;
+    ss.start_velocity = (p.keys[0] - p.keys[1]).normalized() * 1.0;  // leaving away from the path
+    curves.push_back(std::make_shared<const PiecewiseQuintic>(smooth(p.keys, p.portals, ss).curve));
+  }
+  for (size_t i = 0; i < curves.size(); ++i) {
+    SCOPED_TRACE("curve " + std::to_string(i));
+    FollowSettings s;
+    s.max_speed = 1.5;
+    s.max_acceleration = 1.0;
+    const TimeFreeFollower f(curves[i], s);
+    const auto& v = f.profile_speeds();
+    double step = 0;
+    const auto ref = reference_profile(f.arc(), s, step);
+    ASSERT_EQ(v.size(), ref.size()) << "the same 2 cm grid";
+    EXPECT_NEAR(f.profile_step(), step, 1e-12);
+    double worst = 0, worst_abs = 0, at = 0, ref_at = 0;
+    int capped = 0;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      if (std::abs(v[k] - ref[k]) / ref[k] > worst) worst = std::abs(v[k] - ref[k]) / ref[k], at = k * step, ref_at = ref[k];
+      worst_abs = std::max(worst_abs, std::abs(v[k] - ref[k]));
+      capped += ref[k] < s.max_speed - 1e-9;
+    }
+    // Where the curve nearly reverses (the zigzag, and the curve leaving backwards), the speed
+    // dips inside a table interval and the Hermite's s(t) is off by up to a few millimetres
+    // (measured: 0.6% and 5.6%, at most 0.013 m/s, on caps of 0.19 and 0.23 m/s).
+    const bool reverses = i == 1 || i + 1 == curves.size();
+    EXPECT_LT(worst, reverses ? 0.06 : 1e-3) << "at u = " << at << " m, reference cap " << ref_at;
+    EXPECT_LT(worst_abs, 0.015);
+    if (i < 2) EXPECT_GT(capped, 10) << "the premise: the bends cap the speed";
+  }
 }
 
 TEST(Follower, BadInputsAreRefused) {

@@ -25,7 +25,7 @@ namespace DroneCine
 
     public sealed partial class Context : IDisposable
     {
-        public const int ExpectedAbiVersion = 6;
+        public const int ExpectedAbiVersion = 8;
         private readonly ContextHandle handle = new ContextHandle();
 
         /// <summary>Refuses a library whose ABI differs from the one this wrapper was written for.</summary>

@@ -139,6 +139,7 @@ namespace DroneCine
         public int FramingFeasible;        // 1 realisable within 0.02, 0 not, -1 not framing
         public double FramingBestResidual; // best mean screen error found (normalised units)
         public Vec3 AskedViewpoint;        // m: the DTS point of the asked view angle
+        public double ViewpointSpeed;      // m/s the targets move the viewpoint; above max speed the drone lags
     }
 
     /// <summary>dc_framing_info: one framing of the loaded library.</summary>

@@ -26,6 +26,10 @@ namespace DroneCine
         public double StandbyScreenX;        // +-x of the targets for a slave standing by; default 0.3
         public double FrustumFarClip;        // m: reach of the master's shot as a region; default 40
         public double DronePrediction;       // s: other drones' planning boxes reach this far ahead; default 1
+        public int PlanFromMotion;           // 1: replans start with the drone's velocity and acceleration; default 0
+        // s, [0, 10]: framing goals planned for the targets predicted this far ahead at most
+        // (their time to arrive), the moving viewpoint followed with feed-forward; 0: off
+        public double AnticipationHorizon;
 
         public static DirectorSettings Default() { return Native.dc_default_director_settings(); }
     }

@@ -8,7 +8,7 @@ namespace DroneCine
     public enum HazardKind : int { Static = 0, Obstacle = 1, Drone = 2, Bounds = 3, Region = 4, Target = 5 }
 
     [Flags]
-    public enum SafetyFlags : int { None = 0, Filtered = 1, Dodging = 2, Escaping = 4 }
+    public enum SafetyFlags : int { None = 0, Filtered = 1, Dodging = 2, Escaping = 4, FramingHeld = 8 }
 
     /// <summary>dc_safety_settings; take it from Default() and change fields.</summary>
     [StructLayout(LayoutKind.Sequential)]

@@ -70,8 +70,10 @@ extern "C" {
  * frame. 4: dc_drone_output.plan_pending and the director's planning settings (issue 14).
  * 5: dc_director_wait_for_plans. 6: dc_view_request.view_tolerance, dc_drone_output's
  * framing_feasible, framing_best_residual and asked_viewpoint, dc_orientation_settings.method
- * and dc_orientation_result.exact (issue 13). */
-#define DC_ABI_VERSION 6
+ * and dc_orientation_result.exact (issue 13). 7: dc_director_settings.plan_from_motion
+ * (issue 17). 8: dc_director_settings.anticipation_horizon and dc_drone_output.viewpoint_speed
+ * (issue 13), DC_SAFETY_FRAMING_HELD (issue 12). */
+#define DC_ABI_VERSION 8
 
 /* ------------------------------------------------------------------------------------ */
 /* Basic types and ids                                                                  */
@@ -469,6 +471,9 @@ typedef enum dc_safety_flag {
   DC_SAFETY_FILTERED = 1, /* the last-line filter changed the controller's command */
   DC_SAFETY_DODGING = 2,  /* a moving hazard is predicted at the goal: flying to a dodge point */
   DC_SAFETY_ESCAPING = 4, /* inside radius + margin of something: leaving along rising clearance */
+  DC_SAFETY_FRAMING_HELD = 8, /* a warning, not an error: the two framed targets coincide (< 1 cm),
+                               * which no camera position can frame apart; the drone keeps its last
+                               * viewpoint (safety layer on as always) until they separate */
   DC_SAFETY_FLAG_FORCE32 = 0x7fffffff
 } dc_safety_flag;
 
@@ -523,6 +528,12 @@ typedef struct dc_director_settings {
   double standby_screen_x;        /* +-x of the targets for a slave standing by; default 0.3 */
   double frustum_far_clip;        /* m: reach of the master's shot as a region; default 40 */
   double drone_prediction;        /* s: other drones' planning boxes reach this far ahead; default 1 */
+  int32_t plan_from_motion;       /* 1: replans start with the drone's velocity and acceleration; default 0 */
+  /* s, [0, 10]: framing goals are planned for the targets predicted from their velocities
+   * (dc_target_set's, else estimated from their poses) over the drone's time to arrive, at
+   * most this far ahead, and the drone follows the moving viewpoint with its velocity as
+   * feed-forward; 0 plans for where the targets are now. docs/director.md. */
+  double anticipation_horizon;
 } dc_director_settings;
 
 DC_API dc_director_settings dc_default_director_settings(void);
@@ -631,6 +642,9 @@ typedef struct dc_drone_output {
   int32_t framing_feasible;
   double framing_best_residual; /* the best mean screen error found for the request (normalised units) */
   dc_vec3 asked_viewpoint;      /* m: the DTS point of the asked (phi, theta); viewpoint differs by the roll-aware move */
+  /* m/s: how fast the targets' motion moves the framing's viewpoint now (0 in other modes).
+   * Above the drone's max_speed the drone cannot keep the shot: it lags its viewpoint. */
+  double viewpoint_speed;
 } dc_drone_output;
 
 /* The outputs of the last dc_step, one per drone. *out is valid until the next dc_step,

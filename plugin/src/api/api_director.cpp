@@ -79,6 +79,7 @@ void fill_outputs(dc_context* ctx) {
     o.framing_feasible = d.mode == director::Mode::Framing ? (out.framing_feasible ? 1 : 0) : -1;
     o.framing_best_residual = out.framing_best_residual;
     o.asked_viewpoint = from_vec(d.mode == director::Mode::Framing ? out.asked_viewpoint : out.viewpoint);
+    o.viewpoint_speed = d.mode == director::Mode::Framing ? out.viewpoint_speed : 0.0;
     if (d.frames_targets && (d.mode == director::Mode::Framing || d.mode == director::Mode::Sketch)) {
       o.framed_count = d.view.target_count;
       for (int i = 0; i < d.view.target_count; ++i) {
@@ -88,7 +89,7 @@ void fill_outputs(dc_context* ctx) {
     }
     for (int k = 0; k < DC_HAZARD_KIND_COUNT; ++k) o.clearance[k] = out.gaps[k];
     o.safety_flags = (out.filtered ? DC_SAFETY_FILTERED : 0) | (out.dodging ? DC_SAFETY_DODGING : 0) |
-                     (out.escaping ? DC_SAFETY_ESCAPING : 0);
+                     (out.escaping ? DC_SAFETY_ESCAPING : 0) | (out.framing_held ? DC_SAFETY_FRAMING_HELD : 0);
     o.threat_kind = out.threat_kind;
     o.threat_time = out.threat_time;
     ctx->step_results.push_back(o);

@@ -29,12 +29,16 @@ dc_director_settings to_c(const director::DirectorSettings& d) {
   s.standby_screen_x = d.standby_screen_x;
   s.frustum_far_clip = d.frustum_far_clip;
   s.drone_prediction = d.drone_prediction;
+  s.plan_from_motion = d.plan_from_motion ? 1 : 0;
+  s.anticipation_horizon = d.anticipation_horizon;
   return s;
 }
 
 director::DirectorSettings from_c(const dc_director_settings& s) {
   if (s.synchronous != 0 && s.synchronous != 1)
     fail(Status::InvalidArgument, "synchronous must be 0 or 1, got ", s.synchronous);
+  if (s.plan_from_motion != 0 && s.plan_from_motion != 1)
+    fail(Status::InvalidArgument, "plan_from_motion must be 0 or 1, got ", s.plan_from_motion);
   director::DirectorSettings d;
   d.synchronous = s.synchronous == 1;
   d.planner_threads = s.planner_threads;
@@ -53,6 +57,8 @@ director::DirectorSettings from_c(const dc_director_settings& s) {
   d.standby_screen_x = s.standby_screen_x;
   d.frustum_far_clip = s.frustum_far_clip;
   d.drone_prediction = s.drone_prediction;
+  d.plan_from_motion = s.plan_from_motion == 1;
+  d.anticipation_horizon = s.anticipation_horizon;
   return d;
 }
 

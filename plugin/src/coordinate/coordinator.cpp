@@ -53,32 +53,87 @@ CoordinationProblem::CoordinationProblem(const framing::FramingLibrary& library,
                                          const std::array<TargetPose, 2>& targets, int target_count,
                                          const scene::Scene* scene, const PathCost& cost,
                                          const CoordinationSettings& settings)
-    : drones_(std::move(drones)), s_(settings) {
+    : drones_(std::move(drones)), s_(settings), library_(&library), targets_(targets), target_count_(target_count) {
   if (target_count != 1 && target_count != 2) fail(Status::InvalidArgument, "target_count must be 1 or 2, got ", target_count);
+  set_master();
+  candidates_.resize(drones_.size());
+  for (int d = 0; d < drone_count(); ++d) add_candidates(d, library, targets, target_count, scene, cost);
+}
+
+void CoordinationProblem::set_master() {
   for (size_t d = 0; d < drones_.size(); ++d)
     if (drones_[d].master) {
       if (master_ >= 0) fail(Status::InvalidArgument, "more than one master drone (", master_, " and ", d, ")");
       master_ = static_cast<int>(d);
       master_frustum_ = geometry::make_frustum(widened(drones_[d].model.camera, s_.master_view_margin), drones_[d].master_pose);
     }
-  candidates_.resize(drones_.size());
-  for (int d = 0; d < drone_count(); ++d) add_candidates(d, library, targets, target_count, scene, cost);
+}
+
+namespace {
+
+Vec3 middle(const std::array<TargetPose, 2>& targets, int target_count) {
+  return target_count == 2 ? Vec3(0.5 * (targets[0].position + targets[1].position)) : targets[0].position;
+}
+
+bool same_model(const CoordDrone& a, const CoordDrone& b) {
+  const auto& ca = a.model.camera;
+  const auto& cb = b.model.camera;
+  return a.master == b.master && a.radius == b.radius && a.model.safety_distance == b.model.safety_distance &&
+         ca.fov_h == cb.fov_h && ca.aspect == cb.aspect && ca.near_clip == cb.near_clip && ca.far_clip == cb.far_clip &&
+         a.model.tilt.min == b.model.tilt.min && a.model.tilt.max == b.model.tilt.max;
+}
+
+}  // namespace
+
+void CoordinationProblem::place(Candidate& c, const FramingInstance& inst, const framing::Framing& fr,
+                                const std::array<TargetPose, 2>& targets, const CoordDrone& drone, const Candidate* warm) const {
+  c.destination = inst.at(c.u);
+  std::vector<Vec3> pts;
+  if (fr.target_count == 1) pts.push_back(targets[fr.subject].position);
+  else pts = {targets[0].position, targets[1].position};
+  const auto want = framing_screen(fr, drone.model.camera);
+  orientation::WarmStart ws;
+  if (warm) {
+    ws.pose.yaw = warm->pose.yaw;
+    ws.pose.tilt = warm->pose.tilt;
+    ws.mean_screen_error = warm->pose_error;
+  }
+  const auto o = orientation::solve_orientation(c.destination, pts, want, drone.model.camera, drone.model.tilt, {},
+                                                warm ? &ws : nullptr);
+  c.pose_error = o.mean_screen_error;
+  c.pose.position = c.destination;
+  c.pose.yaw = o.orientation.yaw;
+  c.pose.tilt = o.orientation.tilt;
+  c.frustum = geometry::make_frustum(drone.model.camera, c.pose);
+  Vec3 aim = Vec3::Zero();
+  for (const auto& p : pts) aim += p;
+  c.view_dir = (aim / static_cast<double>(pts.size()) - c.destination).normalized();
+}
+
+void CoordinationProblem::finish(Candidate& c, int d, const scene::Scene* scene, const PathCost& cost) const {
+  const CoordDrone& drone = drones_[d];
+  if (c.valid && scene) c.collides = scene->sphere_collides(c.destination, drone.radius);
+  if (c.valid) c.cost = cost ? cost(d, drone.position, c.destination) : (c.destination - drone.position).norm();
+  if (!std::isfinite(c.cost)) c.collides = true;  // unreachable: as bad as inside a wall
+  if (std::find(drone.excluded.begin(), drone.excluded.end(), c.framing) != drone.excluded.end()) c.collides = true;
+}
+
+void CoordinationProblem::add_master(int d, const Vec3& mid) {
+  const CoordDrone& drone = drones_[d];
+  Candidate c;
+  c.destination = drone.master_pose.position;
+  c.pose = drone.master_pose;
+  c.frustum = master_frustum_;
+  c.view_dir = (mid - c.destination).normalized();
+  candidates_[d].push_back(c);
 }
 
 void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& library,
                                          const std::array<TargetPose, 2>& targets, int target_count,
                                          const scene::Scene* scene, const PathCost& cost) {
   const CoordDrone& drone = drones_[d];
-  const Vec3 mid = target_count == 2 ? Vec3(0.5 * (targets[0].position + targets[1].position)) : targets[0].position;
-  if (drone.master) {
-    Candidate c;
-    c.destination = drone.master_pose.position;
-    c.pose = drone.master_pose;
-    c.frustum = master_frustum_;
-    c.view_dir = (mid - c.destination).normalized();
-    candidates_[d].push_back(c);
-    return;
-  }
+  const Vec3 mid = middle(targets, target_count);
+  if (drone.master) return add_master(d, mid);
   for (size_t f = 0; f < library.framings.size(); ++f) {
     const framing::Framing& fr = library.framings[f];
     if (fr.target_count > target_count) continue;
@@ -86,35 +141,28 @@ void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& l
     c.framing = static_cast<int>(f);
     try {
       const FramingInstance inst(fr, targets, drone.model.safety_distance);
-      Vec3 u = Vec3::Constant(0.5);
       if (master_ >= 0) {
-        c.in_master_view = classify(inst, master_frustum_).visibility;
+        // classify and largest_free_part on the region's samples (the same answers), kept for
+        // the next frame's problem (moved).
+        auto samples = std::make_shared<RegionSamples>(sample_region(inst));
+        c.in_master_view = visibility_of(*samples, master_frustum_);
         // Partly seen by the master: aim for the centre of the largest part it cannot see.
         if (c.in_master_view != Visibility::NotVisible)
-          if (auto free = largest_free_part(inst, master_frustum_)) u = *free;
+          if (auto free = largest_free_part(*samples, master_frustum_)) c.u = *free;
+        c.samples = std::move(samples);
       }
-      c.destination = inst.at(u);
-      std::vector<Vec3> pts;
-      if (fr.target_count == 1) pts.push_back(targets[fr.subject].position);
-      else pts = {targets[0].position, targets[1].position};
-      const auto want = framing_screen(fr, drone.model.camera);
-      const auto o = orientation::solve_orientation(c.destination, pts, want, drone.model.camera, drone.model.tilt);
-      c.pose.position = c.destination;
-      c.pose.yaw = o.orientation.yaw;
-      c.pose.tilt = o.orientation.tilt;
-      c.frustum = geometry::make_frustum(drone.model.camera, c.pose);
-      Vec3 aim = Vec3::Zero();
-      for (const auto& p : pts) aim += p;
-      c.view_dir = (aim / static_cast<double>(pts.size()) - c.destination).normalized();
+      place(c, inst, fr, targets, drone);
     } catch (const Error&) {
       c.valid = false;  // e.g. targets too close for this framing: never chosen
     }
-    if (c.valid && scene) c.collides = scene->sphere_collides(c.destination, drone.radius);
-    if (c.valid) c.cost = cost ? cost(d, drone.position, c.destination) : (c.destination - drone.position).norm();
-    if (!std::isfinite(c.cost)) c.collides = true;  // unreachable: as bad as inside a wall
-    if (std::find(drone.excluded.begin(), drone.excluded.end(), c.framing) != drone.excluded.end()) c.collides = true;
+    finish(c, d, scene, cost);
     candidates_[d].push_back(c);
   }
+  add_standby(d, mid, scene, cost);
+}
+
+void CoordinationProblem::add_standby(int d, const Vec3& mid, const scene::Scene* scene, const PathCost& cost) {
+  const CoordDrone& drone = drones_[d];
   // Standing by: hover where it is, looking at the targets. A slave already inside the
   // master's shot (a master switch can put it there) stands by just outside it instead: with
   // every framing in the shot too, hovering in place would leave a hard conflict no repair
@@ -134,6 +182,79 @@ void CoordinationProblem::add_candidates(int d, const framing::FramingLibrary& l
     standby.cost = cost ? cost(d, drone.position, standby.destination) : (standby.destination - drone.position).norm();
   if (!std::isfinite(standby.cost)) standby.in_master_view = Visibility::Full;  // unreachable: stays in the shot
   candidates_[d].push_back(standby);
+}
+
+std::optional<CoordinationProblem> CoordinationProblem::moved(const CoordinationProblem& prev,
+                                                              const framing::FramingLibrary& library,
+                                                              std::vector<CoordDrone> drones,
+                                                              const std::array<TargetPose, 2>& targets, int target_count,
+                                                              const scene::Scene* scene, const PathCost& cost,
+                                                              const CoordinationSettings& settings) {
+  if (prev.library_ != &library || prev.target_count_ != target_count || prev.drones_.size() != drones.size())
+    return std::nullopt;
+  for (size_t d = 0; d < drones.size(); ++d)
+    if (!same_model(prev.drones_[d], drones[d])) return std::nullopt;
+  const Vec3 by = targets[0].position - prev.targets_[0].position;
+  for (int i = 0; i < target_count; ++i) {
+    if (targets[i].yaw != prev.targets_[i].yaw) return std::nullopt;
+    if (!((targets[i].position - prev.targets_[i].position - by).norm() <= kRigidTolerance)) return std::nullopt;
+  }
+  const auto& ps = prev.s_;
+  if (ps.min_drone_distance != settings.min_drone_distance || ps.min_view_angle != settings.min_view_angle ||
+      ps.master_view_margin != settings.master_view_margin || ps.standby_penalty != settings.standby_penalty ||
+      ps.hard_weight != settings.hard_weight || ps.soft_weight != settings.soft_weight || ps.cost_scale != settings.cost_scale)
+    return std::nullopt;
+
+  CoordinationProblem p;
+  p.drones_ = std::move(drones);
+  p.s_ = settings;
+  p.library_ = &library;
+  p.targets_ = targets;
+  p.target_count_ = target_count;
+  p.set_master();
+  p.candidates_.resize(p.drones_.size());
+  const Vec3 mid = middle(targets, target_count);
+  for (int d = 0; d < p.drone_count(); ++d) {
+    const CoordDrone& drone = p.drones_[d];
+    if (drone.master) {
+      p.add_master(d, mid);
+      continue;
+    }
+    for (const Candidate& old : prev.candidates_[d]) {
+      if (old.framing < 0) continue;  // the stand-by: made anew below
+      Candidate c;
+      c.framing = old.framing;
+      c.valid = old.valid;  // validity depends on the targets' relative geometry only
+      if (c.valid) {
+        const framing::Framing& fr = library.framings[static_cast<size_t>(c.framing)];
+        if (p.master_ >= 0 && old.samples) {
+          auto samples = std::make_shared<RegionSamples>(translated(*old.samples, by));
+          c.in_master_view = visibility_of(*samples, p.master_frustum_);
+          if (c.in_master_view != Visibility::NotVisible)
+            if (auto free = largest_free_part(*samples, p.master_frustum_)) c.u = *free;
+          c.samples = std::move(samples);
+        }
+        if (c.u == old.u && (p.master_ >= 0) == (prev.master_ >= 0)) {
+          c.destination = old.destination + by;
+          c.pose = old.pose;
+          c.pose.position = c.destination;
+          c.pose_error = old.pose_error;
+          c.frustum = geometry::make_frustum(drone.model.camera, c.pose);
+          c.view_dir = old.view_dir;
+        } else {
+          try {
+            p.place(c, FramingInstance(fr, targets, drone.model.safety_distance), fr, targets, drone, &old);
+          } catch (const Error&) {
+            c.valid = false;
+          }
+        }
+      }
+      p.finish(c, d, scene, cost);
+      p.candidates_[d].push_back(c);
+    }
+    p.add_standby(d, mid, scene, cost);
+  }
+  return p;
 }
 
 int CoordinationProblem::candidate_of_framing(int d, int framing) const {

@@ -4,6 +4,7 @@
 // its distance from every drone (hard), stays out of the scene (hard) and, when it can,
 // avoids seeing other drones and duplicating their view angle (soft).
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,11 @@ struct Candidate {
   bool valid = true;        // false: the instance could not be placed (degenerate targets ...)
   bool collides = false;    // destination inside scene geometry or outside the bounds
   double cost = 0;          // path cost, metres
+  // Slaves with a master: the region's samples (world frame) and the u the destination was
+  // placed at, so CoordinationProblem::moved can carry the candidate over.
+  std::shared_ptr<const RegionSamples> samples;
+  Vec3 u = Vec3::Constant(0.5);
+  double pose_error = 0;  // mean screen error of pose (what a warm start needs)
 };
 
 // The master's camera widened by `margin` radians on every side (horizontal and vertical).
@@ -82,6 +88,27 @@ class CoordinationProblem : public AssignmentProblem {
                       const std::array<TargetPose, 2>& targets, int target_count, const scene::Scene* scene,
                       const PathCost& cost, const CoordinationSettings& settings);
 
+  // The problem for the same drones (same count, order, roles, models and radii; positions,
+  // master pose, framings and exclusions may differ) with both targets moved by the same
+  // vector and not turned since `prev` was built: what a frame of walking actors is. Every
+  // slave's region is prev's moved by that vector, so its samples are tested against the
+  // master's frustum as it is now without mapping the DTS again, and where the free part's
+  // centre did not move the destination moves with the targets and keeps its orientation
+  // (the same relative geometry); where it moved, the orientation is solved warm from the
+  // old pose (the full search when the warm one is refused). The stand-by and master
+  // candidates are made as the constructor makes them. The same problem as the constructor's
+  // up to the rounding of the translation, except where the orientation solver has two
+  // equally good poses (mirror images) and a rebuild picks the other one (tests compare
+  // them, ties counted). nullopt when prev does not apply
+  // (other drones or library, targets moved apart by more than kRigidTolerance, or turned):
+  // build it anew then.
+  static std::optional<CoordinationProblem> moved(const CoordinationProblem& prev, const framing::FramingLibrary& library,
+                                                  std::vector<CoordDrone> drones, const std::array<TargetPose, 2>& targets,
+                                                  int target_count, const scene::Scene* scene, const PathCost& cost,
+                                                  const CoordinationSettings& settings);
+  // Metres the two targets' displacements may differ by and still count as one translation.
+  static constexpr double kRigidTolerance = 1e-9;
+
   int drone_count() const override { return static_cast<int>(drones_.size()); }
   int candidate_count(int d) const override { return static_cast<int>(candidates_[d].size()); }
   bool fixed(int d) const override { return drones_[d].master; }
@@ -98,12 +125,24 @@ class CoordinationProblem : public AssignmentProblem {
   std::vector<Conflict> conflicts(const std::vector<int>& assignment) const;
 
  private:
+  CoordinationProblem() = default;
+  void set_master();
   void add_candidates(int d, const framing::FramingLibrary& library, const std::array<TargetPose, 2>& targets,
                       int target_count, const scene::Scene* scene, const PathCost& cost);
+  void add_master(int d, const Vec3& mid);
+  void add_standby(int d, const Vec3& mid, const scene::Scene* scene, const PathCost& cost);
+  // Destination at c.u, feasible orientation, frustum and view direction of a framing candidate.
+  // warm: the candidate's pose a frame ago, when its destination moved only a little.
+  void place(Candidate& c, const FramingInstance& inst, const framing::Framing& fr, const std::array<TargetPose, 2>& targets,
+             const CoordDrone& drone, const Candidate* warm = nullptr) const;
+  void finish(Candidate& c, int d, const scene::Scene* scene, const PathCost& cost) const;
   std::vector<Conflict> pair_conflicts(int a, int ca, int b, int cb) const;
 
   std::vector<CoordDrone> drones_;
   std::vector<std::vector<Candidate>> candidates_;
+  const framing::FramingLibrary* library_ = nullptr;
+  std::array<TargetPose, 2> targets_;
+  int target_count_ = 0;
   CoordinationSettings s_;
   int master_ = -1;
   geometry::Frustum master_frustum_;

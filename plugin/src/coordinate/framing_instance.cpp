@@ -126,15 +126,12 @@ RegionVisibility classify(const FramingInstance& region, const geometry::Frustum
   return out;
 }
 
-std::optional<Vec3> largest_free_part(const FramingInstance& region, const geometry::Frustum& frustum, int n) {
-  n = std::max(n, 2);
+namespace {
+
+// Largest 6-connected component of the free samples of an n^3 grid (index (k n + j) n + i);
+// its centroid in u.
+std::optional<Vec3> largest_component(const std::vector<char>& free, int n) {
   const auto idx = [n](int i, int j, int k) { return (k * n + j) * n + i; };
-  std::vector<char> free(n * n * n, 0);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        free[idx(i, j, k)] = !frustum.contains(region.at(Vec3(i, j, k) / (n - 1)));
-  // Largest 6-connected component of free samples; its centroid in u is the answer.
   std::vector<int> label(free.size(), -1);
   Vec3 best_sum = Vec3::Zero();
   int best_count = 0;
@@ -167,6 +164,56 @@ std::optional<Vec3> largest_free_part(const FramingInstance& region, const geome
   }
   if (best_count == 0) return std::nullopt;
   return best_sum / best_count;
+}
+
+Vec3 grid_u(int i, int j, int k, int n) { return Vec3(i, j, k) / (n - 1); }
+
+}  // namespace
+
+std::optional<Vec3> largest_free_part(const FramingInstance& region, const geometry::Frustum& frustum, int n) {
+  n = std::max(n, 2);
+  std::vector<char> free(n * n * n, 0);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) free[(k * n + j) * n + i] = !frustum.contains(region.at(grid_u(i, j, k, n)));
+  return largest_component(free, n);
+}
+
+RegionSamples sample_region(const FramingInstance& region, int n) {
+  RegionSamples s;
+  s.grid_n = n = std::max(n, 2);
+  s.edges.reserve(12 * (kEdgeSamples + 1));
+  for (const auto& e : kEdges) {
+    const Vec3 start(e[0] & 1, e[0] >> 1 & 1, e[0] >> 2 & 1);
+    Vec3 dir = Vec3::Zero();
+    dir[e[1]] = 1;
+    s.edges.push_back(region.at(start));
+    for (int k = 1; k <= kEdgeSamples; ++k) s.edges.push_back(region.at(start + dir * (static_cast<double>(k) / kEdgeSamples)));
+  }
+  s.grid.resize(static_cast<size_t>(n * n * n));
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) s.grid[static_cast<size_t>((k * n + j) * n + i)] = region.at(grid_u(i, j, k, n));
+  return s;
+}
+
+RegionSamples translated(const RegionSamples& s, const Vec3& by) {
+  RegionSamples t = s;
+  for (Vec3& p : t.edges) p += by;
+  for (Vec3& p : t.grid) p += by;
+  return t;
+}
+
+Visibility visibility_of(const RegionSamples& s, const geometry::Frustum& frustum) {
+  bool any_in = false, any_out = false;
+  for (const Vec3& p : s.edges) (frustum.contains(p) ? any_in : any_out) = true;
+  return !any_in ? Visibility::NotVisible : any_out ? Visibility::Partial : Visibility::Full;
+}
+
+std::optional<Vec3> largest_free_part(const RegionSamples& s, const geometry::Frustum& frustum) {
+  std::vector<char> free(s.grid.size(), 0);
+  for (size_t i = 0; i < s.grid.size(); ++i) free[i] = !frustum.contains(s.grid[i]);
+  return largest_component(free, s.grid_n);
 }
 
 }  // namespace dronecine::coordinate

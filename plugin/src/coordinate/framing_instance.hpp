@@ -3,6 +3,7 @@
 // targets' current poses, as a box of (alpha, phi, theta) in the Drone Toric Space.
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "framing/framing_library.hpp"
 #include "geometry/camera.hpp"
@@ -55,5 +56,23 @@ RegionVisibility classify(const FramingInstance& region, const geometry::Frustum
 // Centre (u coordinates) of the largest part of the region outside the frustum, found on a
 // regular grid of samples in u; nullopt when no sample is outside.
 std::optional<Vec3> largest_free_part(const FramingInstance& region, const geometry::Frustum& frustum, int samples_per_axis = 5);
+
+// The world points classify and largest_free_part test against a frustum: the edge samples
+// (12 edges x kEdgeSamples + 1 points, the u values classify uses) and the 5^3 grid of
+// largest_free_part. The DTS mapping is what costs in both; a region that moved rigidly (both
+// targets by the same vector, no turn) is these points moved by that vector, so the next
+// frame's problem tests them against the master's frustum again without mapping anything.
+struct RegionSamples {
+  std::vector<Vec3> edges;
+  std::vector<Vec3> grid;
+  int grid_n = 5;
+};
+RegionSamples sample_region(const FramingInstance& region, int samples_per_axis = 5);
+RegionSamples translated(const RegionSamples& s, const Vec3& by);
+// classify(region, frustum).visibility and largest_free_part(region, frustum) from the
+// region's samples: the same answers (classify's visibility depends on its edge samples
+// alone; its bisection only refines inside_fraction).
+Visibility visibility_of(const RegionSamples& s, const geometry::Frustum& frustum);
+std::optional<Vec3> largest_free_part(const RegionSamples& s, const geometry::Frustum& frustum);
 
 }  // namespace dronecine::coordinate

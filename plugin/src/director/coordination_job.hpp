@@ -29,12 +29,16 @@ struct CoordJob {
   const scene::Scene* scene = nullptr;  // null: no scene
   std::shared_ptr<const scene::Scene> scene_owner;  // a worker's snapshot of it (asynchronous)
   coordinate::CoordinationSettings settings;
+  // The last problem applied, built on the same library: when the targets only moved together
+  // since, the new problem is it moved along (CoordinationProblem::moved), not rebuilt.
+  std::shared_ptr<const coordinate::CoordinationProblem> previous;
 };
 
 struct CoordOutcome {
   uint64_t ticket = 0;
   std::vector<common::SlotId> ids;
-  std::optional<coordinate::CoordinationProblem> problem;
+  std::shared_ptr<const coordinate::CoordinationProblem> problem;
+  bool moved = false;  // problem was the job's previous one moved along, not rebuilt
   std::vector<int> assignment;
   int reassigned = 0;
   bool full_assignment = false;  // min-conflict from unassigned slaves, not a local repair

@@ -196,11 +196,15 @@ void Director::request_framing(Id id, const ViewRequest& view) {
   check_view(view);
   d.view = view;
   d.view_goal.reset();
-  (void)viewpoint(d);  // degenerate target layouts fail here, at request time
+  d.arrival_time = 0;
+  // Two targets at one point now (actors passing through each other) is a moment, not a bad
+  // request: the request is taken and held (DC_SAFETY_FRAMING_HELD) until they part.
+  const bool held = framed_targets_coincide(d);
+  if (!held) (void)viewpoint(d);  // other degenerate target layouts fail here, at request time
+  if (held && d.mode != Mode::Framing) d.out.viewpoint = d.state.position;
   d.mode = Mode::Framing;
   d.assigned_viewpoint.reset();
-  d.arrival_time = 0;
-  update_framing_goal(d, true);  // feasibility is known at request time
+  if (!held) update_framing_goal(d, true);  // feasibility is known at request time
   d.frames_targets = true;
   d.needs_plan = true;
   d.out.replans = 0;
@@ -295,6 +299,8 @@ void Director::set_framing_library(framing::FramingLibrary lib) {
   // A coordination running on a worker indexes the old library's framings: drop it.
   coord_ticket_ = 0;
   coord_key_.clear();
+  coord_problem_.reset();
+  coord_problem_library_.reset();
 }
 
 void Director::step(const World& world, double dt, const std::vector<Tracked>& tracked) {
@@ -398,14 +404,17 @@ bool Director::path_still_valid(const World& w, Id id, const Drone& d, bool slav
 void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool slave) {
   d.out.replanned = false;
   d.out.planning_ms = d.out.smoothing_ms = 0;
+  d.out.viewpoint_speed = 0;
   d.out.mode = d.mode;
   d.since_plan += dt;
   for (auto it = d.excluded_framings.begin(); it != d.excluded_framings.end();)
     it = (it->second -= dt) <= 0 ? d.excluded_framings.erase(it) : std::next(it);
   take_landed_plan(id, d);
-  if (d.mode == Mode::Framing) {
+  d.out.framing_held = d.mode == Mode::Framing && framed_targets_coincide(d);
+  if (d.mode == Mode::Framing && !d.out.framing_held) {
     update_framing_goal(d, false);
     d.out.viewpoint = viewpoint(d, std::max(0.0, d.arrival_time - d.since_plan));
+    d.out.viewpoint_speed = viewpoint_velocity(d).norm();
     const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&
                             d.since_plan >= settings_.min_replan_interval;
     if (goal_moved) d.needs_plan = true;
@@ -422,9 +431,11 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
   // Safety before framing, every step and whether or not a plan is pending: a predicted
   // hazard at the goal (or the drone already inside radius + margin) sends it to a dodge
   // point first; planning waits until the goal is clear again.
-  const auto env = surroundings_of(w, d);
+  auto env = surroundings_of(w, d);
+  env.static_cache = &d.clearance_cache;
   guard(env, d);
-  if (d.needs_plan && !d.dodge && d.mode != Mode::Idle) request_plan(w, id, d, slave);
+  // A held framing (its targets at one point) has no viewpoint to plan to: it plans once they part.
+  if (d.needs_plan && !d.dodge && d.mode != Mode::Idle && !d.out.framing_held) request_plan(w, id, d, slave);
   d.out.plan_pending = d.pending_ticket != 0;
   follow(w, d, dt);
   filter_command(env, d, dt);

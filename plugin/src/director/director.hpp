@@ -63,12 +63,19 @@ struct DirectorSettings {
   // Other drones' planning boxes also cover where they will be this many seconds on at their
   // current velocity: a slave does not plan through the master's next second.
   double drone_prediction = 1.0;
+  // Replans start from the drone's motion: the curve begins with its measured velocity and
+  // the acceleration its attitude gives, and key points behind it are skipped where a free
+  // line reaches the next (plan_job.cpp). Off by default: it halves the tracking error and
+  // removes the full-tilt braking after replans, but in the sample scenarios the drone then
+  // reaches its moving viewpoint later and the framing error rises (docs/trajectory.md).
+  bool plan_from_motion = false;
   // Anticipation (anticipation.cpp): a framing goal is planned for the targets predicted from
-  // their velocities over the drone's time to arrive, at most this many seconds ahead. 0 (the
-  // default) plans for where they are: measured, anticipation made in-flight replans turn
-  // harder (a replan's speed dipped to 0.37 of the drone's, the take-up of an asynchronous
-  // plan jumped the reference), so it is off; not in dc_director_settings yet (an ABI
-  // change), so only the core's tests and benchmarks can turn it on.
+  // their velocities over the drone's time to arrive, at most this many seconds ahead; 0 (the
+  // default) plans for where they are. 2 s is the value measured (a drone crosses half the
+  // studio at framing cruise in that time; walkers seldom keep a heading much longer). Off by
+  // default: with it on, in-flight replans turn harder (a replan's speed dipped to 0.56 of the
+  // drone's), an asynchronous plan's take-up jumps the goal 0.25 m, and the default scenario's
+  // tracking error reaches 0.61 m (docs/benchmarks.md, "Held framing").
   double anticipation_horizon = 0.0;
   // A fallback plan (section 6.1's regions are blocking it) drops the director's own regions
   // that come within two drone radii plus this much air of its start or goal (metres): the
@@ -176,6 +183,7 @@ class Director {
     int assignments = 0;        // full min-conflict runs
     int repairs = 0;            // local repairs that changed something
     int last_reassigned = 0;
+    int moved = 0;              // problems moved along with the targets (CoordinationProblem::moved), not rebuilt
     double last_ms = 0;         // coordination time in the last step
     int hard_conflicts = 0, soft_conflicts = 0;  // in the current assignment
   };
@@ -200,6 +208,7 @@ class Director {
   bool path_still_valid(const World& w, Id id, const Drone& d, bool slave);
   // Planning, in the order a request goes through it (director_motion.cpp, plan_job.cpp).
   PlanJob plan_job(Id id, const Drone& d) const;
+  void start_motion(const Drone& d, PlanJob& job) const;
   void request_plan(const World& w, Id id, Drone& d, bool slave);
   void submit_plan(const World& w, PlanJob job, bool slave);
   void receive_plans();
@@ -218,6 +227,9 @@ class Director {
   // framing_goal.cpp: the roll-aware view angle of a two-target request and its feasibility;
   // cold restarts the search (a new request), else it warm-starts from the last choice.
   void update_framing_goal(Drone& d, bool cold);
+  // The two framed targets (now, or where the goal expects them) are too close for the Drone
+  // Toric Space to place a camera: the framing is held (director_safety.cpp).
+  bool framed_targets_coincide(const Drone& d) const;
   // anticipation.cpp
   void estimate_target_velocities(double dt);
   double arrival_time(const Drone& d) const;
@@ -252,6 +264,9 @@ class Director {
   coordinate::CoordinationSettings coord_settings_;
   CoordinationStats coord_stats_;
   std::vector<double> coord_key_;  // what the last coordination was computed from
+  // The last coordination problem applied and the library it indexes (CoordJob::previous).
+  std::shared_ptr<const coordinate::CoordinationProblem> coord_problem_;
+  std::shared_ptr<const framing::FramingLibrary> coord_problem_library_;
   safety::SafetySettings safety_;
   roadmap::Tags overlay_;                      // the director's own tags (see prepare_overlay)
   const roadmap::Roadmap* overlay_map_ = nullptr;

@@ -10,8 +10,15 @@ CoordOutcome run_coordination(const CoordJob& job) {
   CoordOutcome o;
   o.ticket = job.ticket;
   o.ids = job.ids;
-  const auto& problem =
-      o.problem.emplace(*job.library, job.drones, job.targets, job.target_count, job.scene, coordinate::PathCost{}, job.settings);
+  std::optional<coordinate::CoordinationProblem> moved;
+  if (job.previous)
+    moved = coordinate::CoordinationProblem::moved(*job.previous, *job.library, job.drones, job.targets, job.target_count,
+                                                   job.scene, coordinate::PathCost{}, job.settings);
+  o.moved = moved.has_value();
+  o.problem = moved ? std::make_shared<const coordinate::CoordinationProblem>(std::move(*moved))
+                    : std::make_shared<const coordinate::CoordinationProblem>(*job.library, job.drones, job.targets, job.target_count,
+                                                                              job.scene, coordinate::PathCost{}, job.settings);
+  const auto& problem = *o.problem;
   std::vector<int> assignment = problem.current_assignment();
   bool unassigned = false;
   for (size_t i = 0; i < job.drones.size(); ++i) unassigned |= !job.drones[i].master && assignment[i] < 0;
@@ -173,8 +180,11 @@ void Director::apply_coordination(const CoordOutcome& o, const Drone& master) {
   if (o.full_assignment) ++coord_stats_.assignments;
   else if (o.reassigned > 0) ++coord_stats_.repairs;
   coord_stats_.last_reassigned = o.reassigned;
+  if (o.moved) ++coord_stats_.moved;
   record_conflicts(*o.problem, o.assignment, o.ids);
   apply_assignment(*o.problem, o.assignment, o.ids, master);
+  coord_problem_ = o.problem;
+  coord_problem_library_ = library_;
 }
 
 void Director::coordinate_slaves(const World& w) {
@@ -183,6 +193,8 @@ void Director::coordinate_slaves(const World& w) {
   if (!library_ || m.index == 0) return;
   const Drone& master = drones_.get(m);
   if (!master.frames_targets || master.mode == Mode::Idle) return;
+  // The master's two targets at one point have no framings around them: the slaves keep theirs.
+  if (framed_targets_coincide(master)) return;
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Id> ids;
   std::vector<coordinate::CoordDrone> cds = coordination_drones(ids);
@@ -192,6 +204,12 @@ void Director::coordinate_slaves(const World& w) {
   if (!settings_.synchronous && take_landed_coordination(ids, m, master)) {
     ids.clear();
     cds = coordination_drones(ids);
+  }
+  // One coordination in flight at a time: were each step to overtake the last, a coordination
+  // slower than a frame would never land and the slaves would keep their old framings for good.
+  if (!settings_.synchronous && coord_ticket_ != 0) {
+    coord_stats_.last_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return;
   }
   // Nothing the assignment depends on moved: keep it and spare the rebuild of every framing instance.
   if (coordination_unchanged(ids, cds, master)) {
@@ -211,6 +229,7 @@ void Director::coordinate_slaves(const World& w) {
   job.target_count = count;
   job.library = library_;
   job.settings = coord_settings_;
+  if (coord_problem_ && coord_problem_library_ == library_) job.previous = coord_problem_;
   if (settings_.synchronous) {
     job.scene = w.scene;
     const CoordOutcome o = run_coordination(job);

@@ -10,11 +10,33 @@
 
 namespace dronecine::director {
 
+namespace {
+
+Vec3 capped(const Vec3& v, double limit) { return v.norm() > limit ? Vec3(v * (limit / v.norm())) : v; }
+
+}  // namespace
+
+// The drone's velocity as measured, and the horizontal acceleration its measured attitude
+// gives against the model's drag (the controller's own model: a curve that starts with it
+// leaves the LQR no tilt error to correct at the replan). Just under the limits the smoother
+// requires, so a drone at its cruise is not refused.
+void Director::start_motion(const Drone& d, PlanJob& job) const {
+  constexpr double kUnderLimit = 0.999;
+  job.start_velocity = capped(d.state.velocity, kUnderLimit * d.spec.limits.max_speed);
+  Vec3 a = Vec3::Zero();
+  if (d.controller) {
+    a = control::tilt_acceleration(d.state.roll, d.state.pitch, d.state.yaw) - d.controller->settings().model.drag * d.state.velocity;
+    a.z() = 0;
+  }
+  job.start_acceleration = capped(a, kUnderLimit * d.spec.limits.max_acceleration);
+}
+
 PlanJob Director::plan_job(Id id, const Drone& d) const {
   PlanJob job;
   job.drone = id;
   job.mode = d.mode;
   job.start = d.state.position;
+  if (settings_.plan_from_motion) start_motion(d, job);
   job.motion.position = d.state.position;
   job.motion.velocity = d.state.velocity;
   job.motion.max_speed = d.spec.limits.max_speed;
@@ -124,6 +146,13 @@ orientation::OrientationResult Director::solve_per_frame(OrientationMemo& memo, 
   const bool full = !same || memo.since_full + 1 >= kFullSearchFrames;
   const std::span<const Vec2> want(v.screen, static_cast<size_t>(v.target_count));
   auto r = orientation::solve_orientation(eye, pts, want, d.spec.model.camera, d.spec.model.tilt, {}, full ? nullptr : &*memo.warm);
+  auto& n = memo.counts;
+  ++n.solves;
+  if (r.exact) ++n.exact;
+  else if (r.warm) ++n.warm;
+  else if (!same) ++n.full_new;
+  else if (full) ++n.full_scheduled;
+  else ++n.full_refused;
   memo.since_full = full ? 0 : memo.since_full + 1;
   memo.warm = orientation::WarmStart{r.orientation, r.mean_screen_error};
   memo.target_count = v.target_count;
@@ -165,14 +194,16 @@ void Director::follow(const World& w, Drone& d, double dt) {
     const bool at_end = g.finished || g.length - g.goal_u < settings_.end_capture;
     // Past the end of its path the drone follows the moving viewpoint directly, but only
     // near the path's end and along a free segment; anything else waits for a new plan.
-    const bool chase = d.mode == Mode::Framing && at_end &&
+    const bool chase = d.mode == Mode::Framing && at_end && !d.out.framing_held &&
                        (d.out.viewpoint - d.curve->evaluate(d.curve->duration())).norm() < settings_.replan_distance &&
                        (!w.scene || plan::segment_free(*w.scene, d.out.goal, d.out.viewpoint, d.spec.radius));
     if (chase) {
       // The targets keep moving after the path ends: follow the live viewpoint, aiming at
       // where it will be next frame (its velocity as feed-forward), but never faster than the
       // framing cruise: the reference stays as continuous as the path it continues, and the
-      // safety layer is not handed a faster drone than planning would give it.
+      // safety layer is not handed a faster drone than planning would give it. Measured:
+      // closing at the cruise on top of the viewpoint's speed (up to max_speed) held no shot
+      // better and looped_bvh's worse (81% -> 74% within 0.1; docs/benchmarks.md).
       const Vec3 ff = viewpoint_velocity(d);
       const Vec3 want = d.out.viewpoint + ff * dt - d.out.goal;
       const double step = d.spec.limits.max_speed * settings_.framing_speed_fraction * dt;

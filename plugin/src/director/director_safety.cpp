@@ -37,7 +37,19 @@ bool predictions_changed(const std::vector<Vec3>& a, const std::vector<Vec3>& b)
   return false;
 }
 
+// m: two framed heads closer than this are one point for the Drone Toric Space (it needs two
+// distinct targets); a centimetre is far below any separation a framing can show.
+constexpr double kCoincidentTargets = 0.01;
+
 }  // namespace
+
+bool Director::framed_targets_coincide(const Drone& d) const {
+  if (d.view.target_count != 2) return false;
+  const Vec3 a = targets_.get(d.view.targets[0]).position, b = targets_.get(d.view.targets[1]).position;
+  const double horizon = std::max(0.0, d.arrival_time - d.since_plan);
+  const Vec3 a_then = a + horizon * target_velocity(d.view.targets[0]), b_then = b + horizon * target_velocity(d.view.targets[1]);
+  return (a - b).norm() < kCoincidentTargets || (a_then - b_then).norm() < kCoincidentTargets;
+}
 
 void Director::set_safety_settings(const safety::SafetySettings& s) {
   safety::validate(s);

@@ -13,6 +13,7 @@
 #include "orientation/feasible_orientation.hpp"
 #include "plan/path.hpp"
 #include "safety/hazards.hpp"
+#include "scene/clearance_cache.hpp"
 #include "trajectory/follower.hpp"
 #include "trajectory/smoother.hpp"
 
@@ -63,9 +64,10 @@ struct ViewRequest {
   // How far (DTS units) the viewpoint may move from (phi, theta) for the zero-roll camera to
   // place both targets exactly (framing_goal.hpp). 0.3 is a 15% step of theta's range: an
   // apex view stays an apex view, an external one external. Opt-in (0: the paper's
-  // viewpoint): with 0.3 by default the shipped scenarios' drones framed better but flew
-  // elsewhere than their tests expect (a crossing capsule came within the drone's radius in
-  // safety_scenario_test, the default scenario dodged more): docs/benchmarks.md.
+  // viewpoint): with 0.3 and anticipation on the default master holds its shot within 0.1 on
+  // 89% of held ticks instead of 34%, but the motion regresses (replans turn harder, a replan's
+  // take-up jumps the goal, the default scenario's tracking error exceeds the paper's 0.4 m):
+  // docs/benchmarks.md, "Held framing".
   double view_tolerance = 0.0;
 };
 
@@ -100,11 +102,13 @@ struct DroneOutput {
   bool filtered = false;      // the filter changed the controller's command
   bool dodging = false;       // flying to a dodge point: a moving hazard is predicted at its goal
   bool escaping = false;      // inside radius + margin of something: leaving along rising clearance
+  bool framing_held = false;  // the two framed targets coincide: the last viewpoint is kept (no DTS)
   int threat_kind = -1;       // safety::HazardKind of the predicted threat, -1 none
   double threat_time = 0;     // s to its predicted arrival within radius + margin + buffer
   bool framing_feasible = true;       // the request is realisable within kFeasibleResidual
   double framing_best_residual = 0;   // best mean screen error found for it, normalised units
   Vec3 asked_viewpoint = Vec3::Zero(); // the DTS point of the asked (phi, theta), same horizon
+  double viewpoint_speed = 0;  // m/s: the viewpoint's velocity from the targets' motion, framing mode
 };
 
 // An orientation solved every frame for one request (director_motion.cpp, solve_per_frame):
@@ -116,6 +120,12 @@ struct OrientationMemo {
   Vec2 screen[2] = {Vec2::Zero(), Vec2::Zero()};
   int target_count = 0;
   int since_full = 0;  // frames since the last full search
+  // How the solves went (diagnostics and bench_coordination's counters): closed form exact,
+  // warm search taken, and full searches for a new request, on schedule, or after a warm
+  // search was refused.
+  struct Counts {
+    uint64_t solves = 0, exact = 0, warm = 0, full_new = 0, full_scheduled = 0, full_refused = 0;
+  } counts;
 };
 
 struct Drone {
@@ -165,6 +175,8 @@ struct Drone {
   // The per-frame orientation solves: the camera's at the drone (orient), and the
   // feasibility ones at the roll-aware and at the asked viewpoint (update_framing_goal).
   OrientationMemo camera_memo, goal_memo, asked_memo;
+  // The safety layer's static-clearance queries around this drone (exact, see the class).
+  scene::StaticClearanceCache clearance_cache;
 };
 
 }  // namespace dronecine::director

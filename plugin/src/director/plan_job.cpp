@@ -3,7 +3,9 @@
 // lead-in, then duplicates dropped and the C4 smoothing.
 #include "director/plan_job.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 
 namespace dronecine::director {
 
@@ -12,6 +14,12 @@ namespace {
 // Consecutive key points closer than this are one point: the smoother needs distinct keys,
 // and 1 mm is far below the roadmap's resolution.
 constexpr double kDuplicateDistance = 1e-3;
+// Below this (m/s, m/s^2) a drone is at rest: its curve is the paper's rest-to-rest one.
+constexpr double kAtRest = 0.25;
+// The curve's first segments checked for clearance, sampled evenly: 64 samples over two
+// segments are under 4 cm apart on the director's paths (segments up to about 1.2 m).
+constexpr int kStartSegmentsChecked = 2;
+constexpr int kStartSamples = 64;
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -56,6 +64,79 @@ plan::Path straight_line(const scene::Scene* scene, const Vec3& a, const Vec3& b
     p.length = (b - a).norm();
   }
   return p;
+}
+
+trajectory::SmoothSettings rest_settings(const PlanJob& job) {
+  trajectory::SmoothSettings ss;
+  ss.limits = job.limits;
+  return ss;
+}
+
+// True if a drone of radius r flying the curve's first segments keeps clear of the scene
+// (static and moving obstacles, bounds) and of the overlay's regions. A curve that starts
+// with the drone's velocity swings out where its path turns back, beyond the portals' reach,
+// and only those first segments differ from the curve at rest: the start state's effect
+// falls off by a constant factor at every joint of a C4 spline.
+bool start_is_free(const trajectory::PiecewiseQuintic& c, const PlanJob& job, const PlanWorld& w) {
+  if (!w.scene) return true;
+  const int segments = std::min(c.segment_count(), kStartSegmentsChecked);
+  const double end = c.segment_start(segments);
+  Vec3 prev = c.evaluate(0);
+  for (int k = 1; k <= kStartSamples; ++k) {
+    const Vec3 p = c.evaluate(end * k / kStartSamples);
+    if (!plan::segment_free(*w.scene, prev, p, job.radius)) return false;
+    if (w.overlay && !w.overlay->segment_clear(w.scene->obstacles(), prev, p, job.radius)) return false;
+    prev = p;
+  }
+  return true;
+}
+
+// The curve from the drone's motion (paper 6.3's C4 system with the start velocity and
+// acceleration given instead of zero). Where the path leaves behind the drone, the curve
+// keeps the flight direction and turns within the limits instead of starting at rest on a
+// reversal the controller would brake at full tilt. Nothing when the drone is at rest or the
+// turn would leave free space: then the curve at rest.
+std::optional<trajectory::SmoothResult> smooth_from_motion(const PlanJob& job, const PlanWorld& w, const plan::Path& path) {
+  if (job.start_velocity.norm() < kAtRest) return std::nullopt;
+  trajectory::SmoothSettings ss = rest_settings(job);
+  ss.start_velocity = job.start_velocity;
+  ss.start_acceleration = job.start_acceleration;
+  // The start state can make the durations re-timing settles on degenerate for the C4
+  // system (seen in four_drones.json); the curve at rest through the same points is the
+  // answer then, as for a turn that leaves free space.
+  try {
+    auto r = trajectory::smooth(path.points, portals_of(w.map, path), ss);
+    if (!start_is_free(r.curve, job, w)) return std::nullopt;
+    return r;
+  } catch (const Error& e) {
+    if (e.status() != Status::Degenerate) throw;
+    return std::nullopt;
+  }
+}
+
+// A roadmap path starts by linking the drone to a portal of the sphere it is in, and that
+// portal can lie behind a drone in flight ((1.23, 2.88) -> (0.86, 2.67) while it flies +y at
+// 0.84 m/s in the default flight): a reversal the airframe cannot fly, which the controller
+// brakes at full tilt. Where the drone has a free line to a later key point, the key points
+// behind it are left out, so the curve (which starts with the drone's velocity) turns
+// towards the rest of the path instead of looping back. The goal is never left out.
+void skip_points_behind(const PlanJob& job, const PlanWorld& w, plan::Path& path) {
+  const double speed = job.start_velocity.norm();
+  if (speed < kAtRest || !w.scene) return;
+  const Vec3 dir = job.start_velocity / speed;
+  const Vec3 p0 = path.points.front();
+  const auto free = [&](const Vec3& b) {
+    return plan::segment_free(*w.scene, p0, b, job.radius) &&
+           (!w.overlay || w.overlay->segment_clear(w.scene->obstacles(), p0, b, job.radius));
+  };
+  size_t drop = 0;  // key points 1 .. drop are left out
+  for (size_t i = 1; i + 1 < path.points.size() && (path.points[i] - p0).dot(dir) < 0; ++i)
+    if (free(path.points[i + 1])) drop = i;
+  if (drop == 0) return;
+  path.points.erase(path.points.begin() + 1, path.points.begin() + static_cast<std::ptrdiff_t>(drop) + 1);
+  path.nodes.erase(path.nodes.begin() + 1, path.nodes.begin() + static_cast<std::ptrdiff_t>(drop) + 1);
+  path.length = 0;
+  for (size_t i = 1; i < path.points.size(); ++i) path.length += (path.points[i] - path.points[i - 1]).norm();
 }
 
 plan::FramingRequest framing_request(const PlanJob& job) {
@@ -160,17 +241,15 @@ PlanOutcome run_plan(const PlanJob& job, const PlanWorld& w, plan::Planner& plan
   o.planning_ms = ms_since(t0);
   if (!o.path.found()) return o;
   dedupe(o.path);
+  if (job.mode == Mode::Framing) skip_points_behind(job, w, o.path);
   if (o.path.points.size() < 2) return o;
   const auto t1 = std::chrono::steady_clock::now();
-  trajectory::SmoothSettings ss;
-  ss.limits = job.limits;
-  // The curve starts at rest (ss.start_velocity stays 0): starting it with the drone's
-  // velocity kept turns smooth but raised the framing error and cut clearances in every
-  // sample scenario (docs/trajectory.md); the follower's initial speed keeps the speed.
-  const auto smoothed = trajectory::smooth(o.path.points, portals_of(w.map, o.path), ss);
+  auto smoothed = smooth_from_motion(job, w, o.path);
+  o.from_motion = smoothed.has_value();
+  if (!smoothed) smoothed = trajectory::smooth(o.path.points, portals_of(w.map, o.path), rest_settings(job));
   o.smoothing_ms = ms_since(t1);
-  o.smooth_status = smoothed.status;
-  o.curve = std::make_shared<const trajectory::PiecewiseQuintic>(smoothed.curve);
+  o.smooth_status = smoothed->status;
+  o.curve = std::make_shared<const trajectory::PiecewiseQuintic>(smoothed->curve);
   return o;
 }
 

@@ -44,6 +44,10 @@ struct PlanJob {
   uint64_t ticket = 0;  // the drone's request this plan answers; a newer one supersedes it
   Mode mode = Mode::Framing;  // Framing or Sketch
   Vec3 start = Vec3::Zero();
+  // The drone's motion when the plan was asked for, the curve's start derivatives: a replan
+  // in flight continues the flight (|v| <= limits.max_speed, |a| <= limits.max_acceleration).
+  Vec3 start_velocity = Vec3::Zero();
+  Vec3 start_acceleration = Vec3::Zero();
   roadmap::MotionState motion;
   double radius = 0.35;
   trajectory::DynamicLimits limits;
@@ -71,6 +75,7 @@ struct PlanOutcome {
   bool fallback = false;  // planned without the regions around its start or goal
   std::shared_ptr<const trajectory::PiecewiseQuintic> curve;  // null: no curve (failed or < 2 points)
   trajectory::SmoothStatus smooth_status = trajectory::SmoothStatus::NotOptimised;
+  bool from_motion = false;  // the curve starts with the job's velocity and acceleration
   double planning_ms = 0, smoothing_ms = 0;
   // A worker's plan that threw: its status and sentence, reported by the step that receives it.
   Status error = Status::Ok;

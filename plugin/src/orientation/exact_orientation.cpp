@@ -43,6 +43,14 @@ constexpr int kCoarseIterations = 80, kFineStarts = 2;
 // target ~1e-9 on screen, below anything the error could show; 1e-12 took 3x the evaluations.
 constexpr double kFineTolerance = 1e-9;
 constexpr double kFineStep = 4 * kCoarseTolerance;
+// A warm search that ends within kDistinctStart of its start (in yaw and tilt: the multistart
+// counts starts that near as one basin) stayed in the warm pose's basin, and is taken for a
+// rise in error up to this (normalised units, the feasibility threshold) above the warm
+// pose's previous one: next to an exact or nearly exact pose the least error is V-shaped in
+// the eye's position, so a drone moving a few centimetres off it raises the error by more
+// than kWarmErrorSlack without any change of basin (half the refusals in bench_coordination's
+// DirectorStep were that). A search that left the basin keeps the tighter kWarmErrorSlack.
+constexpr double kWarmSameBasinSlack = 0.02;
 
 struct Candidate {
   double yaw, tilt;
@@ -100,9 +108,12 @@ struct Evaluator {
   // mean_screen_error(residuals(...)) without allocation or Eigen rotations: this runs
   // hundreds of times per solve. R = Rz(yaw) Rx(tilt) written out, so v = R^T d.
   double error(double yaw, double t) {
-    ++evaluations;
     t = tilt.clamp(t);
-    const double cy = std::cos(yaw), sy = std::sin(yaw), ct = std::cos(t), st = std::sin(t);
+    return error_cs(std::cos(yaw), std::sin(yaw), std::cos(t), std::sin(t));
+  }
+  // The same from the cosines and sines (the start grid shares them across its rows).
+  double error_cs(double cy, double sy, double ct, double st) {
+    ++evaluations;
     double sum = 0;
     for (size_t i = 0; i < dir.size(); ++i) {
       const Vec3& d = dir[i];
@@ -209,7 +220,10 @@ OrientationResult solve_exact(const Vec3& eye, std::span<const Vec3> targets, st
     // where that pose was (in error); the full search below otherwise.
     const LocalResult l = polish(ev, nelder_mead(ev, {warm->pose.yaw, tilt.clamp(warm->pose.tilt)}, fine, settings.max_iterations, kFineStep),
                                  fine, settings.max_iterations, kFineStep);
-    if (l.converged && l.error <= warm->mean_screen_error + kWarmErrorSlack) {
+    const bool same_basin = std::abs(wrap(l.yaw - warm->pose.yaw)) < kDistinctStart &&
+                            std::abs(l.tilt - tilt.clamp(warm->pose.tilt)) < kDistinctStart;
+    const double slack = same_basin ? kWarmSameBasinSlack : kWarmErrorSlack;
+    if (l.converged && l.error <= warm->mean_screen_error + slack) {
       consider(l.yaw, l.tilt, true);
       best.iterations = ev.evaluations;
       best.converged = best_converged;
@@ -222,11 +236,22 @@ OrientationResult solve_exact(const Vec3& eye, std::span<const Vec3> targets, st
   // No exact pose: least mean error, refined from the best few distinct starts among the
   // single-target poses, the look-at orientation and a coarse grid.
   starts.push_back({best.orientation.yaw, best.orientation.tilt});
-  for (int i = 0; i < kGridYaw; ++i)
-    for (int j = 0; j < kGridTilt; ++j)
-      starts.push_back({-kPi + 2 * kPi * i / kGridYaw, tilt.min + (tilt.max - tilt.min) * j / (kGridTilt - 1)});
   std::vector<std::pair<double, Candidate>> scored;
   for (const Candidate& c : starts) scored.push_back({ev.error(c.yaw, c.tilt), c});
+  // The grid: its 24 yaws and 7 tilts take 31 sines and cosines, not two pairs per cell (the
+  // same values ev.error computes: the grid's tilts are inside the interval).
+  std::array<std::array<double, 2>, kGridTilt> tilt_cs;
+  for (int j = 0; j < kGridTilt; ++j) {
+    const double t = tilt.clamp(tilt.min + (tilt.max - tilt.min) * j / (kGridTilt - 1));
+    tilt_cs[j] = {std::cos(t), std::sin(t)};
+  }
+  for (int i = 0; i < kGridYaw; ++i) {
+    const double yaw = -kPi + 2 * kPi * i / kGridYaw, cy = std::cos(yaw), sy = std::sin(yaw);
+    for (int j = 0; j < kGridTilt; ++j) {
+      const Candidate c{yaw, tilt.min + (tilt.max - tilt.min) * j / (kGridTilt - 1)};
+      scored.push_back({ev.error_cs(cy, sy, tilt_cs[j][0], tilt_cs[j][1]), c});
+    }
+  }
   std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Candidate> chosen;
   for (const auto& sc : scored) {

@@ -75,7 +75,9 @@ struct WarmStart {
 };
 // A warm local search is taken instead of the multistart when it converges to an error no
 // more than this above the warm pose's previous one (normalised units, a fifth of the
-// feasibility threshold): a jump beyond it means the basin changed under the request.
+// feasibility threshold): a jump beyond it means the basin changed under the request. A warm
+// search that ended within 0.1 rad of its start stayed in that basin and may rise by up to
+// 0.02 (exact_orientation.cpp, kWarmSameBasinSlack): the error is V-shaped near exact poses.
 constexpr double kWarmErrorSlack = 0.004;
 
 // The paper's computeInitialOrientation: look along the mean of the unit target directions,

@@ -19,42 +19,39 @@ class SearchSpace {
       state_.assign(n, State{});
       stamp_ = 0;
     }
-    if (++stamp_ == 0) {
+    if (++stamp_ >= (1u << 31)) {
       for (State& s : state_) s.mark = 0;
       stamp_ = 1;
     }
-    heap_ = {};
+    heap_.clear();
   }
-  bool seen(size_t i) const { return state_[i].mark == stamp_; }
+  bool seen(size_t i) const { return (state_[i].mark >> 1) == stamp_; }
   double g(size_t i) const { return seen(i) ? state_[i].g : INFINITY; }
   int64_t parent(size_t i) const { return state_[i].parent; }
-  bool closed(size_t i) const { return seen(i) && state_[i].closed; }
+  bool closed(size_t i) const { return state_[i].mark == (stamp_ << 1 | 1u); }
 
   // True when relax(i, g, ...) would record g: i is new, or open with a higher cost.
   bool improves(size_t i, double g) const {
     const State& s = state_[i];
-    return !(s.mark == stamp_ && (s.closed || s.g <= g));
+    return !((s.mark >> 1) == stamp_ && ((s.mark & 1u) || s.g <= g));
   }
   // Records a better cost for i and queues it with priority f.
   bool relax(size_t i, double g, int64_t parent, double f) {
     if (!improves(i, g)) return false;
     State& s = state_[i];
-    if (s.mark != stamp_) {
-      s.mark = stamp_;
-      s.closed = 0;
-    }
+    if ((s.mark >> 1) != stamp_) s.mark = stamp_ << 1;
     s.g = g;
-    s.parent = parent;
-    heap_.push({f, static_cast<int64_t>(i)});
+    s.parent = static_cast<int32_t>(parent);
+    push({f, static_cast<int64_t>(i)});
     return true;
   }
   // Next open node with the lowest priority, or -1 when the open list is empty.
   int64_t pop() {
     while (!heap_.empty()) {
-      const int64_t i = heap_.top().second;
-      heap_.pop();
-      if (!state_[i].closed) {
-        state_[i].closed = 1;
+      const int64_t i = heap_.front().id;
+      pop_front();
+      if (!(state_[i].mark & 1u)) {
+        state_[i].mark |= 1u;
         return i;
       }
     }
@@ -62,17 +59,55 @@ class SearchSpace {
   }
 
  private:
-  using Item = std::pair<double, int64_t>;
-  // One record per state, so a relaxation touches one cache line instead of four arrays.
+  // The open list: a 4-ary min-heap on (priority, state id). Pops come out in exactly the
+  // (priority, id) order std::priority_queue of pairs gave, so expansions and tie-breaks are
+  // unchanged, with half the levels to sift through (the pop was a quarter of a tau search).
+  struct Item {
+    double f;
+    int64_t id;
+    bool operator<(const Item& o) const { return f < o.f || (f == o.f && id < o.id); }
+  };
+  void push(Item it) {
+    size_t k = heap_.size();
+    heap_.push_back(it);
+    while (k > 0) {
+      const size_t up = (k - 1) / 4;
+      if (!(it < heap_[up])) break;
+      heap_[k] = heap_[up];
+      k = up;
+    }
+    heap_[k] = it;
+  }
+  void pop_front() {
+    const Item last = heap_.back();
+    heap_.pop_back();
+    const size_t n = heap_.size();
+    if (n == 0) return;
+    size_t k = 0;
+    for (;;) {
+      const size_t c = 4 * k + 1;
+      if (c >= n) break;
+      size_t best = c;
+      const size_t end = std::min(c + 4, n);
+      for (size_t j = c + 1; j < end; ++j)
+        if (heap_[j] < heap_[best]) best = j;
+      if (!(heap_[best] < last)) break;
+      heap_[k] = heap_[best];
+      k = best;
+    }
+    heap_[k] = last;
+  }
+  // One 16-byte record per state, so a relaxation touches one cache line instead of four
+  // arrays, and four states share a line (a sketch's virtual nodes (n, m..m+W) lie side by
+  // side). State ids fit 31 bits: the sketch planner caps virtual nodes at 64 M.
   struct State {
     double g = 0;
-    int64_t parent = -1;
-    uint32_t mark = 0;
-    uint8_t closed = 0;
+    int32_t parent = -1;
+    uint32_t mark = 0;  // stamp << 1 | closed
   };
   std::vector<State> state_;
   uint32_t stamp_ = 0;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap_;
+  std::vector<Item> heap_;
 };
 
 struct SearchOutcome {

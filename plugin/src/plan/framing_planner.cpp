@@ -126,6 +126,7 @@ class FramingSearch {
   void prepare() {
     const size_t total = static_cast<size_t>(n_) + 2;
     pl_.ws_.reset(total);
+    if (pl_.via_sphere_.size() < total) pl_.via_sphere_.resize(total, -1);
     if (pl_.goal_mark_.size() < total) {
       pl_.goal_mark_.assign(total, 0);
       pl_.goal_link_.resize(total);
@@ -213,8 +214,26 @@ class FramingSearch {
     // point too): when even that does not improve j, skip the occlusion lookup (a random byte
     // of the n x n visibility matrix).
     if (!pl_.ws_.improves(j, g_u_ + d)) return;
-    const double c = (1.0 + req_.occlusion_weight * occlusion(sphere)) * d;
-    if (std::isfinite(c)) relax(j, c);
+    record(relax, j, sphere, weight(sphere) * d);
+  }
+
+  // relax_arc for a tau arc between portals of one sphere, whose weight w the caller took once.
+  template <typename Relax>
+  void relax_tau(Relax& relax, const double* tau_i, int32_t j, int32_t sphere, double w) {
+    if (pl_.ws_.closed(j)) return;
+    const double d = tau_space_.distance(tau_i, tau(j));
+    if (!pl_.ws_.improves(j, g_u_ + d)) return;
+    record(relax, j, sphere, w * d);
+  }
+
+  double weight(int32_t sphere) const { return 1.0 + req_.occlusion_weight * occlusion(sphere); }
+
+  // The arc's sphere is kept with the cost it gives j: sphere_reached_through reads it back.
+  template <typename Relax>
+  void record(Relax& relax, int32_t j, int32_t sphere, double c) {
+    if (!std::isfinite(c) || !pl_.ws_.improves(j, g_u_ + c)) return;
+    pl_.via_sphere_[j] = sphere;
+    relax(j, c);
   }
 
   // The sphere s of the arc u was reached through from its parent portal p, when every arc
@@ -226,9 +245,7 @@ class FramingSearch {
   int32_t sphere_reached_through(int32_t u) const {
     const int64_t p = pl_.ws_.parent(u);
     if (p < 0 || p >= n_) return -1;
-    const auto& pp = in_.map.portals()[p];
-    const auto& pu = in_.map.portals()[u];
-    const int32_t s = pp.sphere_a == pu.sphere_a || pp.sphere_a == pu.sphere_b ? pp.sphere_a : pp.sphere_b;
+    const int32_t s = pl_.via_sphere_[u];
     return in_.tags.sphere_blocked(s) ? -1 : s;
   }
 
@@ -245,9 +262,25 @@ class FramingSearch {
     }
     const auto& obstacles = in_.scene.obstacles();
     const int32_t skip = sphere_reached_through(u);
-    for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
-      if (e->sphere != skip && in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e))
-        relax_arc(relax, tu, e->to, e->sphere, e->length);
+    if (req_.metric == Metric::Tau) {
+      // The edges of u, sphere by sphere in the edge list's order, read from the spheres'
+      // portal lists (4 bytes an entry, ~180 kB for 22k nodes) rather than the 16-byte edge
+      // records (4.7 MB): tau arcs need no stored length, and one weight serves a sphere.
+      const double dr = map.params().drone_radius;
+      for (const int32_t s : map.node_spheres(u)) {
+        if (s == skip) continue;
+        const bool touched = in_.tags.sphere_blocked(s);
+        const double w = weight(s);
+        for (const int32_t* q = map.portals_begin(s); q != map.portals_end(s); ++q)
+          if (*q != u && in_.tags.node_ok(*q) &&
+              (!touched || in_.tags.segment_clear(obstacles, map.portals()[u].centre, map.portals()[*q].centre, dr)))
+            relax_tau(relax, tu, *q, s, w);
+      }
+    } else {
+      for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
+        if (e->sphere != skip && in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e))
+          relax_arc(relax, tu, e->to, e->sphere, e->length);
+    }
     if (pl_.goal_mark_[u] == pl_.goal_stamp_) {
       const int32_t s = pl_.goal_link_sphere_[u];
       relax_arc(relax, tu, goal, s >= 0 ? s : goal_.occlusion_sphere, pl_.goal_link_[u]);

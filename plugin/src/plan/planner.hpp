@@ -70,6 +70,9 @@ class Planner {
   TauKey tau_key_{};
   bool tau_key_set_ = false;
   uint32_t tau_stamp_ = 0;
+  // Framing: the sphere of the arc that gave each node its current cost in this plan (read
+  // only for nodes reached from a portal, so never stale).
+  std::vector<int32_t> via_sphere_;
   std::vector<uint32_t> goal_mark_;
   std::vector<double> goal_link_;
   std::vector<int32_t> goal_link_sphere_;

@@ -144,8 +144,16 @@ class SketchSearch {
     }
     const auto& map = in_.map;
     const auto& obstacles = in_.scene.obstacles();
-    for (const roadmap::Edge* e = map.edges_begin(u); e != map.edges_end(u); ++e)
-      if (in_.tags.node_ok(e->to) && in_.tags.edge_ok(map, obstacles, u, *e)) window(relax, e->to, mb);
+    // u's edges in the edge list's order, read from its two spheres' portal lists (as the
+    // framing planner does: 4 bytes an entry instead of a 16-byte edge record).
+    const double dr = map.params().drone_radius;
+    for (const int32_t s : map.node_spheres(u)) {
+      const bool touched = in_.tags.sphere_blocked(s);
+      for (const int32_t* q = map.portals_begin(s); q != map.portals_end(s); ++q)
+        if (*q != u && in_.tags.node_ok(*q) &&
+            (!touched || in_.tags.segment_clear(obstacles, map.portals()[u].centre, map.portals()[*q].centre, dr)))
+          window(relax, *q, mb);
+    }
     if (has_goal_ && pl_.goal_mark_[u] == pl_.goal_stamp_ && mb + req_.window >= m_ - 1) window_goal(relax, mb);
   }
 

@@ -4,6 +4,7 @@
 // minus the drone radius, so every point inside a sphere is a safe drone centre. A node is
 // a portal, the disk where two spheres intersect; edges join portals that share a sphere,
 // and the straight segment of an edge lies inside that (convex) sphere.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -96,7 +97,11 @@ class Roadmap {
   // Edges out of a portal.
   const Edge* edges_begin(int32_t node) const { return edges_.data() + edge_offset_[node]; }
   const Edge* edges_end(int32_t node) const { return edges_.data() + edge_offset_[node + 1]; }
-  // Portals lying on a sphere.
+  // The two spheres of a portal (sphere_a, sphere_b), 8 bytes a node: a search reads them per
+  // expansion, and the 64-byte Portal records would cost a cache miss each.
+  const std::array<int32_t, 2>& node_spheres(int32_t node) const { return node_spheres_[node]; }
+  // Portals lying on a sphere. A portal's edges are the other portals of its sphere_a, then of
+  // its sphere_b, in these lists' order.
   const int32_t* portals_begin(int32_t sphere) const { return sphere_portals_.data() + sphere_offset_[sphere]; }
   const int32_t* portals_end(int32_t sphere) const { return sphere_portals_.data() + sphere_offset_[sphere + 1]; }
 
@@ -124,6 +129,7 @@ class Roadmap {
   std::vector<Sphere> spheres_;
   std::shared_ptr<const VisibilityRows> visibility_;
   std::vector<Portal> portals_;
+  std::vector<std::array<int32_t, 2>> node_spheres_;
   std::vector<int32_t> edge_offset_;
   std::vector<Edge> edges_;
   std::vector<int32_t> sphere_offset_;

@@ -28,9 +28,15 @@ bool covered(const SphereGrid& grid, const std::vector<Sphere>& spheres, const V
 
 // Radius of the largest safe-centre sphere at p: clearance to static geometry and to the
 // flight bounds, minus the drone radius, capped. Negative when p is not a safe centre.
+// The clearance is asked for only up to where the radius stops depending on it: beyond the
+// nearer of the bounds and max_sphere_radius + drone_radius. The 1e-6 m margin keeps a capped
+// answer (about the cap, within an ulp) on the same side of both clamps as the true clearance,
+// so every radius is bit for bit what the uncapped query gives.
 double free_radius(const scene::Scene& scene, const BuildParams& prm, const Vec3& p) {
   if (!scene.bounds().contains(p)) return -1.0;
-  const double d = std::min(scene.static_clearance(p), scene.bounds().inner_distance(p));
+  const double inner = scene.bounds().inner_distance(p);
+  const double cap = std::min(inner, prm.max_sphere_radius + prm.drone_radius) + 1e-6;
+  const double d = std::min(scene.static_clearance_within(p, cap), inner);
   return std::min(d - prm.drone_radius, prm.max_sphere_radius);
 }
 
@@ -75,7 +81,7 @@ class Sampler {
  public:
   Sampler(const scene::Scene& scene, const BuildParams& prm, const ProgressFn& progress)
       : scene_(scene), prm_(prm), progress_(progress), rng_(prm.seed),
-        grid_(scene.bounds(), std::max(0.5, prm.max_sphere_radius)) {}
+        grid_(scene.bounds(), std::max(0.5, prm.max_sphere_radius)), pool_(prm.threads) {}
 
   std::vector<Sphere> run() {
     while (static_cast<int32_t>(spheres_.size()) < prm_.max_spheres) {
@@ -84,7 +90,7 @@ class Sampler {
       gather(cand, random);
       if (cand.empty()) break;
       std::vector<double> radius(cand.size(), -1.0);
-      parallel_for(static_cast<int64_t>(cand.size()), prm_.threads, [&](int64_t i) {
+      pool_.for_each(static_cast<int64_t>(cand.size()), [&](int64_t i) {
         if (random[i] != 2) radius[i] = free_radius(scene_, prm_, cand[i]);
       });
       accept(cand, random, radius);
@@ -147,6 +153,7 @@ class Sampler {
   const ProgressFn& progress_;
   std::mt19937_64 rng_;
   SphereGrid grid_;
+  WorkerPool pool_;
   std::vector<Sphere> spheres_;
   std::deque<Vec3> frontier_;
   int32_t failures_ = 0;

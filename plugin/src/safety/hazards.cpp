@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/error.hpp"
+#include "scene/clearance_cache.hpp"
 #include "scene/scene.hpp"
 
 namespace dronecine::safety {
@@ -18,9 +19,10 @@ Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
   return n > kDirectionEps ? Vec3(v / n) : fallback;
 }
 
-void add_static(const scene::Scene& sc, const Vec3& p, const Vec3& from, double reach, std::vector<Hazard>& out) {
+void add_static(const Surroundings& s, const Vec3& p, const Vec3& from, double reach, std::vector<Hazard>& out) {
   Vec3 closest;
-  const double c = sc.static_clearance(from, &closest);
+  const double c = s.static_cache ? s.static_cache->static_clearance(*s.scene, from, &closest)
+                                  : s.scene->static_clearance(from, &closest);
   const double gap = (p - closest).norm();
   if (!(gap < reach)) return;
   // Inside closed geometry the nearest surface point is still the way out.
@@ -83,8 +85,8 @@ std::vector<Hazard> hazards_at(const Surroundings& s, const Vec3& p, const Vec3&
                                const SafetySettings& settings) {
   std::vector<Hazard> out;
   if (s.scene) {
-    add_static(*s.scene, p, p, reach, out);
-    if ((lookahead - p).norm() > 0.05) add_static(*s.scene, p, lookahead, reach, out);
+    add_static(s, p, p, reach, out);
+    if ((lookahead - p).norm() > 0.05) add_static(s, p, lookahead, reach, out);
     add_bounds(s.scene->bounds(), p, reach, out);
     s.scene->obstacles().for_each([&](int32_t index, const scene::Shape& shape) {
       const double sd = shape.signed_distance(p);

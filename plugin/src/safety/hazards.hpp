@@ -13,6 +13,7 @@
 
 namespace dronecine::scene {
 class Scene;
+class StaticClearanceCache;
 }
 
 namespace dronecine::safety {
@@ -43,6 +44,9 @@ struct Mover {  // another drone or an actor
 
 struct Surroundings {
   const scene::Scene* scene = nullptr;       // static geometry, obstacles, bounds (may be null)
+  // The asking drone's memo of static-clearance queries (same answers as the scene's, exact;
+  // may be null). Not thread-safe: only where the drone's owner runs.
+  scene::StaticClearanceCache* static_cache = nullptr;
   std::vector<Mover> drones;                 // every other drone
   std::vector<Mover> targets;                // actors: framed point (head) and velocity
   std::vector<roadmap::ConvexRegion> regions;  // the caller's no-fly regions

@@ -112,6 +112,11 @@ double Scene::static_clearance(const Vec3& p, Vec3* closest) const {
   return inside_static(p) ? 0.0 : d;
 }
 
+double Scene::static_clearance_within(const Vec3& p, double cap) const {
+  const double d = collision_->distance_within(p, cap);
+  return inside_static(p) ? 0.0 : d;
+}
+
 double Scene::clearance(const Vec3& p, Vec3* closest) const {
   Vec3 cs;
   double d = static_clearance(p, closest ? &cs : nullptr);

@@ -54,6 +54,9 @@ class Scene {
   bool inside_static(const Vec3& p) const;
   // Distance to static geometry (0 inside it).
   double static_clearance(const Vec3& p, Vec3* closest = nullptr) const;
+  // static_clearance(p) where it is below cap, else about cap (within an ulp), for callers
+  // that clamp the clearance anyway: far cheaper in open space.
+  double static_clearance_within(const Vec3& p, double cap) const;
   // Distance to static geometry and obstacles (0 inside either). Bounds not included.
   double clearance(const Vec3& p, Vec3* closest = nullptr) const;
   // Sphere touches geometry, an obstacle, or leaves the bounds.
@@ -61,6 +64,8 @@ class Scene {
   // The Embree BVH of the static mesh, shared: a roadmap keeps it to trace visibility rows
   // on demand, even after this scene is replaced. Thread-safe for concurrent queries.
   std::shared_ptr<const RayScene> static_rays() const { return rays_; }
+  // The FCL side of the static mesh, shared the same way (StaticClearanceCache indexes it).
+  std::shared_ptr<const CollisionScene> collision() const { return collision_; }
   // Approximate free fraction of the bounds volume (deterministic sampling).
   double free_volume_estimate(int samples = 4096) const;
 

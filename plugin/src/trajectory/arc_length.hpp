@@ -23,6 +23,10 @@ class ArcLength {
   Vec3 tangent(double u) const;
   Vec3 curvature(double u) const;
   const PiecewiseQuintic& curve() const { return *curve_; }
+  // The table: curve times and the arc length at each, kSubdivisions intervals per segment
+  // (interval k lies in segment k / kSubdivisions).
+  const std::vector<double>& table_times() const { return t_; }
+  const std::vector<double>& table_lengths() const { return s_; }
 
   static constexpr int kSubdivisions = 16;
 

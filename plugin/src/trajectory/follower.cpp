@@ -14,12 +14,37 @@ constexpr int kGoldenIterations = 40;
 // 2 cm radius already caps the speed at 0.14 m/s for 1 m/s^2.
 constexpr double kProfileStep = 0.02;
 constexpr int kMaxProfileSamples = 20000;
+// Inverting an interval's cubic: 1e-6 of its length is far below the 2 cm spacing.
+constexpr int kHermiteIterations = 30;
+constexpr double kHermiteTolerance = 1e-6;
 
 // Curvature of the circle through three points (0 when they are collinear or coincide).
 double circle_curvature(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
   const double denom = ab * bc * ca;
   return denom > 0 ? 2 * (b - a).cross(c - a).norm() / denom : 0.0;
+}
+
+// tau in [0, 1] where the cubic Hermite with H(0) = 0, H'(0) = m0, H(1) = s1, H'(1) = m1
+// reaches target (0 < target < s1): Newton steps kept inside a bisection bracket, so a
+// Hermite that is not monotone (speeds that disagree with the length) still gives a root.
+double hermite_inverse(double m0, double s1, double m1, double target) {
+  const auto H = [&](double x) {
+    const double x2 = x * x, x3 = x2 * x;
+    return (x3 - 2 * x2 + x) * m0 + (3 * x2 - 2 * x3) * s1 + (x3 - x2) * m1;
+  };
+  const auto dH = [&](double x) { return (3 * x * x - 4 * x + 1) * m0 + 6 * x * (1 - x) * s1 + (3 * x * x - 2 * x) * m1; };
+  double lo = 0, hi = 1, x = target / s1;
+  for (int it = 0; it < kHermiteIterations; ++it) {
+    const double f = H(x) - target;
+    if (std::abs(f) < kHermiteTolerance * s1) break;
+    (f > 0 ? hi : lo) = x;
+    const double d = dH(x);
+    double next = d > 0 ? x - f / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    x = next;
+  }
+  return x;
 }
 
 void positive(double v, const char* name) {
@@ -42,28 +67,63 @@ TimeFreeFollower::TimeFreeFollower(std::shared_ptr<const PiecewiseQuintic> curve
   goal_.length = arc_.length();
   goal_.position = arc_.point(0);
   goal_.speed = std::min(s_.initial_speed, s_.max_speed);
-  // The curve's timing kept its acceleration within the limits, but following it at the
-  // user's speed does not: at 0.9 m/s a 7 cm bend asks 12 m/s^2 of a drone that has 2 (a
-  // 12 degree tilt), and the controller saturates. So: the speed each bend allows, then a
-  // backward pass so that it is reached braking at max_acceleration.
+  build_profile();
+}
+
+// The curve's timing kept its acceleration within the limits, but following it at the
+// user's speed does not: at 0.9 m/s a 7 cm bend asks 12 m/s^2 of a drone that has 2 (a
+// 12 degree tilt), and the controller saturates. So: the speed each bend allows, then a
+// backward pass so that it is reached braking at max_acceleration.
+//
+// The samples are every 2 cm of arc length as before, but found without inverting s(t) per
+// sample (a Newton search over Gauss-Legendre integrals, which cost 0.1-1 ms per curve
+// inside dc_step). Inside each interval of the arc-length table, s(t) is taken as the cubic
+// Hermite through the table's lengths and the speeds at the interval's ends, and that cubic
+// is inverted instead: no curve evaluation but the sample itself. At a rest point (s ~ t^3)
+// the cubic is exact to leading order, so the samples stay where they were there too.
+void TimeFreeFollower::build_profile() {
+  const PiecewiseQuintic& c = *curve_;
+  const auto& tt = arc_.table_times();
+  const auto& ss = arc_.table_lengths();
   const double L = arc_.length();
   const int n = std::max(2, std::min(kMaxProfileSamples, static_cast<int>(std::ceil(L / kProfileStep))));
   profile_step_ = L / n;
   std::vector<Vec3> pts(static_cast<size_t>(n + 1));
-  for (int k = 0; k <= n; ++k) pts[static_cast<size_t>(k)] = arc_.point(k * profile_step_);
+  size_t k = 0;  // table interval of the current sample
+  int seg = 0;
+  double seg_t0 = 0, m0 = 0, m1 = 0;
+  const auto enter = [&](size_t interval) {
+    seg = static_cast<int>(interval / ArcLength::kSubdivisions);
+    seg_t0 = c.segment_start(seg);
+    const double h = tt[interval + 1] - tt[interval];
+    m0 = h * c.segment_evaluate(seg, tt[interval] - seg_t0, 1).norm();
+    m1 = h * c.segment_evaluate(seg, tt[interval + 1] - seg_t0, 1).norm();
+  };
+  enter(0);
+  pts[0] = c.evaluate(0);
+  for (int j = 1; j <= n; ++j) {
+    const double u = j == n ? L : j * profile_step_;
+    const size_t before = k;
+    while (k + 2 < tt.size() && ss[k + 1] < u) ++k;
+    if (k != before) enter(k);
+    const double ds = ss[k + 1] - ss[k];
+    const double tau = ds > 0 ? hermite_inverse(m0, ds, m1, std::clamp(u - ss[k], 0.0, ds)) : 0.0;
+    pts[static_cast<size_t>(j)] = c.segment_evaluate(seg, tt[k] + tau * (tt[k + 1] - tt[k]) - seg_t0, 0);
+  }
   allowed_.assign(static_cast<size_t>(n + 1), s_.max_speed);
-  for (int k = 1; k < n; ++k) {
-    const double kappa = circle_curvature(pts[static_cast<size_t>(k - 1)], pts[static_cast<size_t>(k)], pts[static_cast<size_t>(k + 1)]);
-    if (kappa > 0) allowed_[static_cast<size_t>(k)] = std::min(s_.max_speed, std::sqrt(s_.max_acceleration / kappa));
+  for (int j = 1; j < n; ++j) {
+    const auto i = static_cast<size_t>(j);
+    const double kappa = circle_curvature(pts[i - 1], pts[i], pts[i + 1]);
+    if (kappa > 0) allowed_[i] = std::min(s_.max_speed, std::sqrt(s_.max_acceleration / kappa));
   }
   // The ends: as their neighbours (the stop at the end is step()'s discrete brake, which a
   // profile ending at 0 would only approach and never reach).
   allowed_[0] = allowed_[1];
   allowed_[static_cast<size_t>(n)] = allowed_[static_cast<size_t>(n - 1)];
-  for (int k = n - 1; k >= 0; --k) {
-    const double next = allowed_[static_cast<size_t>(k + 1)];
-    allowed_[static_cast<size_t>(k)] =
-        std::min(allowed_[static_cast<size_t>(k)], std::sqrt(next * next + 2 * s_.max_acceleration * profile_step_));
+  for (int j = n - 1; j >= 0; --j) {
+    const double next = allowed_[static_cast<size_t>(j + 1)];
+    allowed_[static_cast<size_t>(j)] =
+        std::min(allowed_[static_cast<size_t>(j)], std::sqrt(next * next + 2 * s_.max_acceleration * profile_step_));
   }
 }
 

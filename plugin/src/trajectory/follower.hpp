@@ -49,9 +49,13 @@ class TimeFreeFollower {
   FollowGoal step(double dt, const Vec3& drone, double input, FollowInput mode);
   const FollowGoal& last() const { return goal_; }
   const ArcLength& arc() const { return arc_; }
+  // The bend-speed profile: the speed allowed (m/s) at arc lengths k * profile_step() (m).
+  double profile_step() const { return profile_step_; }
+  const std::vector<double>& profile_speeds() const { return allowed_; }
 
  private:
   double closest(const Vec3& drone) const;
+  void build_profile();
   // Highest speed at arc length u from which the drone can still take every later bend at
   // max_acceleration.
   double allowed_speed(double u) const;
