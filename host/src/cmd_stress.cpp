@@ -6,13 +6,16 @@
 // "unfleeable" rule below) are counted separately and named. Exit status 3 when a drone was
 // inside its radius in any other episode.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "run_loop.hpp"
 #include "safety_report.hpp"
@@ -30,6 +33,7 @@ struct StressOptions {
   std::string samples = "samples";
   int only = -1;  // >= 0: run just this episode and write its scenario next to the output
   bool trace = false;  // with `only`: every tick of every drone as CSV next to the output
+  int jobs = 1;  // episodes run at once, each on its own thread and Context
 };
 
 struct Rng {
@@ -351,6 +355,79 @@ Episode make_episode(const Context& probe, Rng& r, const StressOptions& opt, con
   return e;
 }
 
+// One episode's outcome: its JSON entry, its console line and what the summary counts.
+struct Outcome {
+  nlohmann::json entry;
+  std::string line;
+  bool failed = false, contact = false, apart = false, joint_only = false, margin = false;
+  double ep_min = INFINITY;
+};
+
+// Runs one generated episode on its own Context (episodes share nothing but the roadmap
+// cache file, which exists before workers start, so they only read it).
+Outcome run_episode(int i, const Episode& e, const Scenario& probe_sc, const StressOptions& opt) {
+  Outcome o;
+  Scenario sc = probe_sc;
+  sc.doc = e.doc;
+  Context ctx;
+  std::optional<ScenarioRun> run_slot;
+  try {
+    run_slot.emplace(ctx, sc, true);
+    for (auto& d : run_slot->drones()) d.samples.keep_history();  // contacts are classified from every tick
+    while (!run_slot->finished()) run_slot->tick();
+  } catch (const HostError& err) {
+    // An episode the library refused mid-run (e.g. both framed actors at one point: their
+    // random paths are clamped to the same corner) is named and counted, and the rest still
+    // run: a 1000-episode measurement is not lost to one episode.
+    o.failed = true;
+    o.line = "episode " + std::to_string(i) + ": FAILED: " + err.what();
+    o.entry = {{"episode", i}, {"failed", err.what()}};
+    return o;
+  }
+  ScenarioRun& run = *run_slot;
+  if (opt.only >= 0 && opt.trace) write_trace(run, opt.output + ".trace.csv");
+  dc_safety_settings ss = dc_default_safety_settings();
+  ctx.check(dc_safety_get(ctx.get(), &ss), "dc_safety_get");
+  double ep_min = INFINITY;
+  int ep_contact = 0, ep_margin = 0, avoidable = 0, unfleeable = 0;
+  nlohmann::json per = nlohmann::json::array();
+  for (const auto& d : run.drones()) {
+    const SafetyTally t = tally_safety(d);
+    ep_min = std::min(ep_min, t.min_clearance() - t.radius);
+    ep_contact += t.contact_ticks();
+    for (const auto& k : t.kind) ep_margin = std::max(ep_margin, k.under_margin);
+    per.push_back({{"name", d.name}, {"safety", safety_json(t)}});
+    if (t.contact_ticks() > 0) {
+      per.back()["first_contact"] = first_contact(d);
+      per.back()["unfleeable"] = unfleeable_contacts(run, d, ss.target_radius, avoidable);
+      unfleeable += per.back()["unfleeable"].size();
+    }
+  }
+  // Counted apart only when every contact of the episode had no escape (unfleeable_contacts).
+  const bool apart = ep_contact > 0 && avoidable == 0 && unfleeable > 0;
+  // Counted apart only because an escape from the touched hazard alone ran into another one.
+  bool joint_only = false;
+  for (const auto& pd : per)
+    if (pd.contains("unfleeable"))
+      for (const auto& u : pd["unfleeable"]) joint_only = joint_only || u.value("escape_from_it_alone", false);
+  o.contact = ep_contact > 0;
+  o.apart = apart;
+  o.joint_only = apart && joint_only;
+  o.margin = ep_margin > 0;
+  o.ep_min = ep_min;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "episode %4d: %zu drones, %zu obstacles (fastest %.2f m/s, slowest drone %.2f m/s)%s: min clearance beyond radius %+.3f m, %d contact ticks, %d ticks inside margin",
+                i, run.drones().size(), e.doc["obstacles"].size(), e.fastest_obstacle, e.slowest_drone,
+                apart ? " [unfleeable]" : "", ep_min, ep_contact, ep_margin);
+  o.line = buf;
+  o.entry = {{"episode", i}, {"drones", run.drones().size()}, {"obstacles", e.doc["obstacles"].size()},
+             {"fastest_obstacle_mps", e.fastest_obstacle}, {"slowest_drone_mps", e.slowest_drone},
+             {"unfleeable", apart}, {"min_clearance_beyond_radius_m", ep_min},
+             {"contact_ticks", ep_contact}, {"ticks_inside_margin", ep_margin}, {"per_drone", per}};
+  return o;
+}
+
 int stress(StressOptions opt) {
   opt.samples = fs::absolute(opt.samples).lexically_normal().string();
   const std::string scene = opt.samples + "/scenes/studio.obj";
@@ -365,72 +442,71 @@ int stress(StressOptions opt) {
   load_scenario_scene(probe, probe_sc);
   std::ofstream out(opt.output);
   if (!out) throw HostError("cannot write '" + opt.output + "'");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int first = opt.only >= 0 ? opt.only : 0, last = opt.only >= 0 ? opt.only + 1 : opt.episodes;
+  // Episodes are generated here, in order, from their own seeds (the probe context is not
+  // shared with the workers), so the set does not depend on --jobs.
+  std::vector<Episode> eps;
+  for (int i = first; i < last; ++i) {
+    Rng r(static_cast<uint32_t>(opt.seed) * 7919u + static_cast<uint32_t>(i));
+    eps.push_back(make_episode(probe, r, opt, scene, cache));
+    if (opt.only >= 0) std::ofstream(opt.output + ".scenario.json") << eps.back().doc.dump(1) << "\n";
+  }
+  const int n = last - first;
+  std::vector<Outcome> res(n);
+  std::mutex print_mutex;
+  const auto report = [&](int k) {
+    const std::lock_guard<std::mutex> lock(print_mutex);
+    std::printf("%s\n", res[k].line.c_str());
+    std::fflush(stdout);
+  };
+  const auto run_one = [&](int k) {
+    try {
+      res[k] = run_episode(first + k, eps[k], probe_sc, opt);
+    } catch (const std::exception& err) {
+      // An exception may not leave a worker thread (std::terminate): the episode is failed.
+      res[k].failed = true;
+      res[k].line = "episode " + std::to_string(first + k) + ": FAILED: " + err.what();
+      res[k].entry = {{"episode", first + k}, {"failed", err.what()}};
+    }
+    report(k);
+  };
+  int k0 = 0;
+  // Without a roadmap cache the first episode builds and writes it: alone, so two workers
+  // never write the same file.
+  const int jobs = std::clamp(opt.jobs, 1, std::max(1, n));
+  if (jobs > 1 && !fs::exists(cache) && n > 0) {
+    run_one(0);
+    k0 = 1;
+  }
+  std::atomic<int> next{k0};
+  const auto work = [&] {
+    for (int k; (k = next.fetch_add(1)) < n;) {
+      run_one(k);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
   nlohmann::json episodes = nlohmann::json::array();
   int contact = 0, contact_unfleeable = 0, margin_eps = 0;
   double worst = INFINITY;
   std::vector<int> named, named_unfleeable, named_joint_only, failed;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = opt.only >= 0 ? opt.only : 0; i < (opt.only >= 0 ? opt.only + 1 : opt.episodes); ++i) {
-    Rng r(static_cast<uint32_t>(opt.seed) * 7919u + static_cast<uint32_t>(i));
-    Episode e = make_episode(probe, r, opt, scene, cache);
-    if (opt.only >= 0) std::ofstream(opt.output + ".scenario.json") << e.doc.dump(1) << "\n";
-    Scenario sc = probe_sc;
-    sc.doc = e.doc;
-    Context ctx;
-    std::optional<ScenarioRun> run_slot;
-    try {
-      run_slot.emplace(ctx, sc, true);
-      for (auto& d : run_slot->drones()) d.samples.keep_history();  // contacts are classified from every tick
-      while (!run_slot->finished()) run_slot->tick();
-    } catch (const HostError& err) {
-      // An episode the library refused mid-run (e.g. both framed actors at one point: their
-      // random paths are clamped to the same corner) is named and counted, and the rest still
-      // run: a 1000-episode measurement is not lost to one episode.
-      std::printf("episode %4d: FAILED: %s\n", i, err.what());
-      std::fflush(stdout);
+  for (int k = 0; k < n; ++k) {
+    const Outcome& o = res[k];
+    const int i = first + k;
+    episodes.push_back(o.entry);
+    if (o.failed) {
       failed.push_back(i);
-      episodes.push_back({{"episode", i}, {"failed", err.what()}});
       continue;
     }
-    ScenarioRun& run = *run_slot;
-    if (opt.only >= 0 && opt.trace) write_trace(run, opt.output + ".trace.csv");
-    dc_safety_settings ss = dc_default_safety_settings();
-    ctx.check(dc_safety_get(ctx.get(), &ss), "dc_safety_get");
-    double ep_min = INFINITY;
-    int ep_contact = 0, ep_margin = 0, avoidable = 0, unfleeable = 0;
-    nlohmann::json per = nlohmann::json::array();
-    for (const auto& d : run.drones()) {
-      const SafetyTally t = tally_safety(d);
-      ep_min = std::min(ep_min, t.min_clearance() - t.radius);
-      ep_contact += t.contact_ticks();
-      for (const auto& k : t.kind) ep_margin = std::max(ep_margin, k.under_margin);
-      per.push_back({{"name", d.name}, {"safety", safety_json(t)}});
-      if (t.contact_ticks() > 0) {
-        per.back()["first_contact"] = first_contact(d);
-        per.back()["unfleeable"] = unfleeable_contacts(run, d, ss.target_radius, avoidable);
-        unfleeable += per.back()["unfleeable"].size();
-      }
-    }
-    // Counted apart only when every contact of the episode had no escape (unfleeable_contacts).
-    const bool apart = ep_contact > 0 && avoidable == 0 && unfleeable > 0;
-    // Counted apart only because an escape from the touched hazard alone ran into another one.
-    bool joint_only = false;
-    for (const auto& pd : per)
-      if (pd.contains("unfleeable"))
-        for (const auto& u : pd["unfleeable"]) joint_only = joint_only || u.value("escape_from_it_alone", false);
-    if (apart && joint_only) named_joint_only.push_back(i);
-    (apart ? contact_unfleeable : contact) += ep_contact > 0;
-    if (ep_contact > 0) (apart ? named_unfleeable : named).push_back(i);
-    margin_eps += ep_margin > 0;
-    worst = std::min(worst, ep_min);
-    std::printf("episode %4d: %zu drones, %zu obstacles (fastest %.2f m/s, slowest drone %.2f m/s)%s: min clearance beyond radius %+.3f m, %d contact ticks, %d ticks inside margin\n",
-                i, run.drones().size(), e.doc["obstacles"].size(), e.fastest_obstacle, e.slowest_drone,
-                apart ? " [unfleeable]" : "", ep_min, ep_contact, ep_margin);
-    std::fflush(stdout);
-    episodes.push_back({{"episode", i}, {"drones", run.drones().size()}, {"obstacles", e.doc["obstacles"].size()},
-                        {"fastest_obstacle_mps", e.fastest_obstacle}, {"slowest_drone_mps", e.slowest_drone},
-                        {"unfleeable", apart}, {"min_clearance_beyond_radius_m", ep_min},
-                        {"contact_ticks", ep_contact}, {"ticks_inside_margin", ep_margin}, {"per_drone", per}});
+    if (o.joint_only) named_joint_only.push_back(i);
+    (o.apart ? contact_unfleeable : contact) += o.contact;
+    if (o.contact) (o.apart ? named_unfleeable : named).push_back(i);
+    margin_eps += o.margin;
+    worst = std::min(worst, o.ep_min);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int ran = static_cast<int>(episodes.size());
@@ -439,11 +515,11 @@ int stress(StressOptions opt) {
                                   {"episodes_inside_margin", margin_eps}, {"min_clearance_beyond_radius_m", worst},
                                   {"contact_episodes", named}, {"unfleeable_episodes", named_unfleeable},
                                   {"unfleeable_only_counting_every_hazard", named_joint_only}, {"failed_episodes", failed},
-                                  {"seconds", secs}};
+                                  {"jobs", jobs}, {"seconds", secs}};
   out << nlohmann::json{{"summary", summary}, {"episodes", episodes}}.dump(1) << "\n";
-  std::printf("stress: %d episodes (seed %d) in %.0f s: %d with a drone inside its radius, %d inside radius + margin, "
+  std::printf("stress: %d episodes (seed %d, %d jobs) in %.0f s: %d with a drone inside its radius, %d inside radius + margin, "
               "min clearance beyond radius %+.3f m; %d more with only unfleeable contacts\n",
-              ran, opt.seed, secs, contact, margin_eps, worst, contact_unfleeable);
+              ran, opt.seed, jobs, secs, contact, margin_eps, worst, contact_unfleeable);
   for (int i : named) std::printf("  contact in episode %d\n", i);
   for (int i : named_unfleeable)
     std::printf("  unfleeable contact in episode %d%s\n", i,
@@ -465,6 +541,7 @@ const Register reg{{"stress", "Randomized safety episodes: moving obstacles, act
                       app.add_option("-o,--output", o->output, "per-episode JSON file")->capture_default_str();
                       app.add_option("--episode", o->only, "run only this episode (named in a report) and write its scenario to OUTPUT.scenario.json");
                       app.add_flag("--trace", o->trace, "with --episode: write every tick of every drone to OUTPUT.trace.csv");
+                      app.add_option("-j,--jobs", o->jobs, "episodes run at once (threads; results do not depend on it)")->capture_default_str()->check(CLI::Range(1, 256));
                       app.add_option("--samples", o->samples, "the samples folder (scenes, framings)")->capture_default_str();
                       return [o] { return stress(*o); };
                     }}};
