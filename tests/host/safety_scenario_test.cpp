@@ -147,3 +147,23 @@ TEST_P(StressRegression, ActorRunningAtAFramingDroneNeverTouches) {
 
 INSTANTIATE_TEST_SUITE_P(Stress, StressRegression,
                          ::testing::Values(StressCase{"stress_s2_e451.json", "d2"}, StressCase{"stress_s1_e268.json", "d0"}));
+
+// Stress seed 1 episode 351 (docs/safety.md): a box, its top at 1.57 m, crossing at 1.86 m/s
+// towards the wall a framing drone hovers 0.8 m from. The way out square to the box's motion
+// points into the wall; before the filter was offered the way over the top, the drone was
+// pushed along the wall and went 0.145 m inside its radius (`run` exit status 3).
+TEST(SafetyScenario, StressEpisodeBoxPinningADroneAgainstAWallIsClimbedOver) {
+  Scenario sc = sample("stress_s1_e351.json", "safety_stress_s1_e351");
+  Context ctx;
+  ScenarioRun run(ctx, sc, true);
+  double top_z = 0;
+  while (!run.finished()) {
+    run.tick();
+    top_z = std::max(top_z, run.drones()[0].state.position.z);
+  }
+  const SafetyTally t = tally_safety(run.drones()[0]);
+  EXPECT_EQ(t.contact_ticks(), 0);
+  EXPECT_GE(t.kind[DC_HAZARD_OBSTACLE].min_clearance, t.radius + 0.2 - 0.02) << "outside radius + margin, give or take the tracking";
+  EXPECT_GE(t.kind[DC_HAZARD_STATIC].min_clearance, t.radius);
+  EXPECT_GT(top_z, 1.57 + t.radius) << "it went over the box";
+}

@@ -216,6 +216,98 @@ TEST(FilterClosedLoop, StepsOutOfTheLineOfAHazardFasterThanItCanFlee) {
   EXPECT_GT(d.p.y(), 0.1) << "on the side it already was";
 }
 
+// A prop crossing at a drone that hovers radius + margin from a wall, its sideways way out
+// pointing into the wall (stress seed 1 episode 351): the sideways closest approach cannot be
+// met with the wall's condition, the way over the prop's top can, so the filter climbs and meets
+// every condition it keeps. Without the way over it could only relax the conditions (and
+// chattered in the vertical, 0.145 m inside).
+Hazard wall_at(double gap) {
+  Hazard wall;
+  wall.kind = HazardKind::Static;
+  wall.normal = Vec3::UnitX();
+  wall.gap = gap;
+  return wall;
+}
+Hazard crossing_prop() {
+  Hazard side;
+  side.kind = HazardKind::Obstacle;
+  side.index = 0;
+  side.normal = Vec3(-0.892, 0.452, 0).normalized();  // into the wall
+  side.gap = -0.3;
+  side.velocity = Vec3(-0.84, -1.66, 0);
+  side.time = 1.5;
+  return side;
+}
+Hazard over_of(const Hazard& side, double below_top) {
+  Hazard over = side;
+  over.normal = Vec3::UnitZ();
+  over.gap = -below_top;
+  over.over = true;
+  return over;
+}
+
+TEST(FilterOverTheTop, ClimbsOverAPropWhenTheWayOutSidewaysIsIntoAWall) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3(0.55, 7.44, 1.07), Vec3(0, -0.3, 0), 0, Vec3::Zero()};
+  const Hazard wall = wall_at(0.35 + s.margin), side = crossing_prop(), over = over_of(side, 0.3);
+  const auto res0 = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {wall, side}, s);
+  ASSERT_GT(res0.worst_excess, 0) << "the set-up must leave no way out sideways";
+  const auto res = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {wall, side, over}, s);
+  EXPECT_LE(res.worst_excess, 1e-9) << "the climb meets every condition kept";
+  EXPECT_GT(res.command.vertical_speed, 0.5) << "it climbs over the prop";
+  const auto kept = conditions(x, m, 1.0 / 30, 0.35, {wall, side, over}, s);
+  EXPECT_EQ(kept.size(), 2u) << "the wall and the climb";
+  for (const auto& c : kept) EXPECT_LT(std::abs(c.g.normalized().dot(side.normal)), 0.99) << "the sideways one is replaced";
+}
+
+// The sideways way out ends in a wall the filter does not see yet (the prediction marks it,
+// Hazard::side_blocked): the climb replaces it although the sideways one alone is reachable.
+TEST(FilterOverTheTop, AWayOutBlockedByStaticGeometryGivesWayToTheClimb) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3(0.9, 7.44, 1.07), Vec3::Zero(), 0, Vec3::Zero()};
+  Hazard side = crossing_prop();
+  side.side_blocked = true;
+  const Hazard over = over_of(side, 0.3);
+  const auto res = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {side, over}, s);
+  EXPECT_GT(res.command.vertical_speed, 0.5) << "up, not into the wall";
+  side.side_blocked = false;
+  const auto res2 = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {side, over}, s);
+  EXPECT_LT(res2.command.vertical_speed, 0.1) << "not blocked and within reach: sideways, as before";
+  const Hazard out_of_reach = over_of(side, 3.0);  // 3 m to climb in 1.5 s
+  side.side_blocked = true;
+  const auto kept = conditions(x, m, 1.0 / 30, 0.35, {side, out_of_reach}, s);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_GT(std::abs(kept[0].g.normalized().dot(side.normal)), 0.99) << "a climb out of reach replaces nothing";
+}
+
+TEST(FilterOverTheTop, TheWaySidewaysGovernsWhileItIsReachable) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3(3, 3, 1.07), Vec3::Zero(), 0, Vec3::Zero()};
+  Hazard side;
+  side.kind = HazardKind::Obstacle;
+  side.index = 2;
+  side.normal = Vec3(-1, 0, 0);
+  side.gap = 0.2;
+  side.velocity = Vec3(0, -1.5, 0);
+  side.time = 1.5;
+  Hazard over = side;
+  over.normal = Vec3::UnitZ();
+  over.gap = -0.5;
+  over.over = true;
+  Random r(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto wanted = random_command(r);
+    const auto a = filter_command(x, wanted, m, 1.0 / 30, 0.35, {side}, s);
+    const auto b = filter_command(x, wanted, m, 1.0 / 30, 0.35, {side, over}, s);
+    EXPECT_EQ(a.command.roll, b.command.roll) << "trial " << trial;
+    EXPECT_EQ(a.command.pitch, b.command.pitch) << "trial " << trial;
+    EXPECT_EQ(a.command.vertical_speed, b.command.vertical_speed) << "no climb while sideways suffices, trial " << trial;
+  }
+}
+
 // The filter's model of the airframe against the airframe integrated finely: the coasting path
 // (zero command, the measured tilt relaxing) and the velocity a command gives after the
 // response time, from a drone already leaning. A model that ignores the lean or has the tilt

@@ -137,7 +137,8 @@ void Director::filter_command(const safety::Surroundings& env, Drone& d, double 
   const safety::FilterState x{p, v, d.state.yaw, safety::world_tilt(d.state.roll, d.state.pitch, d.state.yaw)};
   const auto& model = d.controller->settings().model;
   const auto drone_at = [&x, &model](double t) { return safety::coasting(x, model, t); };
-  for (auto& h : safety::closest_approaches(env, drone_at, v, safety_.horizon, std::numeric_limits<double>::infinity()))
+  for (auto& h : safety::closest_approaches(env, drone_at, v, safety_.horizon, std::numeric_limits<double>::infinity(),
+                                               d.spec.radius + safety_.margin))
     hazards.push_back(h);
   d.out.filtered = false;
   if (!safety_.filter) return;

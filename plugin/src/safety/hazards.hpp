@@ -33,6 +33,15 @@ struct Hazard {
   // s ahead: 0 for the nearest point now; > 0 for a predicted closest approach (normal and gap
   // then describe that moment, with the drone and the hazard both at their present velocity).
   double time = 0;
+  // A predicted closest approach of an obstacle seen as a way out over its top: normal +z, gap
+  // the drone's height above the top (< 0 below it) when the prop's footprint arrives. An
+  // alternative to the sideways one, taken only when that is blocked or out of reach
+  // (safety_filter.cpp; stress seed 1 episode 351).
+  bool over = false;
+  // A sideways closest approach whose way out (the drone moved along the normal until radius +
+  // margin clear of the hazard) ends inside radius + margin of static geometry, the bounds or a
+  // caller region: a way out into a wall is none (prediction.cpp).
+  bool side_blocked = false;
 };
 
 struct Mover {  // another drone or an actor

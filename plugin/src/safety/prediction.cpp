@@ -126,7 +126,7 @@ std::vector<Hazard> closest_approaches(const Surroundings& s, const Vec3& p, con
 }
 
 std::vector<Hazard> closest_approaches(const Surroundings& s, const std::function<Vec3(double)>& drone_at, const Vec3& v,
-                                       double horizon, double reach) {
+                                       double horizon, double reach, double need) {
   std::vector<Hazard> out;
   // The drone's path once for every hazard (it costs a few exponentials a sample).
   std::vector<std::pair<double, Vec3>> path;
@@ -177,6 +177,41 @@ std::vector<Hazard> closest_approaches(const Surroundings& s, const std::functio
     h.velocity = w;
     h.index = index;
     h.time = when;
+    if (kind == HazardKind::Obstacle && need > 0 && best < need) {
+      // The way out sideways ends where the drone is need clear of the prop; against a wall it
+      // ends in the wall (stress seed 1 episode 351: a box crossing at a drone 0.8 m from a
+      // wall, the way out square to its motion pointing into it).
+      h.side_blocked = !statically_free(s, q + h.normal * (need - best), need);
+      // The way over the top: the drone need above the prop's top by the time its footprint,
+      // grown by need, reaches the drone's path (not only at the closest approach, when the
+      // prop is already under it). The top is read from the shape's own distance along the
+      // vertical through its centre, so any shape gives it. Not for actors (no flying over a
+      // person's head) nor drones (the other drone's filter moves too); only where the
+      // ceiling and the scene leave room above.
+      constexpr double kAbove = 10.0;  // m, far above any shape's top
+      const Vec3 c = centre_at(when);
+      const double top = c.z() + kAbove - gap_at(c + Vec3(0, 0, kAbove), when);
+      double arrive = when;
+      for (const auto& [t, at] : path) {
+        if (t > when) break;
+        if (gap_at(Vec3(at.x(), at.y(), centre_at(t).z()), t) < need) {
+          arrive = t;
+          break;
+        }
+      }
+      const Vec3 qa = drone_at(arrive);
+      if (statically_free(s, Vec3(qa.x(), qa.y(), top + need), need)) {
+        Hazard o = h;
+        o.normal = Vec3::UnitZ();
+        o.gap = qa.z() - top;
+        o.time = arrive;
+        o.over = true;
+        o.side_blocked = false;
+        out.push_back(h);
+        out.push_back(o);
+        return;
+      }
+    }
     out.push_back(h);
   });
   return out;

@@ -38,8 +38,11 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
 std::vector<Hazard> closest_approaches(const Surroundings& s, const Vec3& p, const Vec3& v, double horizon, double reach);
 // The same along the path the drone takes without a new command (`drone_at(t)`, t >= 0;
 // safety::coasting gives the airframe's, tilt lag included), v its velocity now.
+// With `need` > 0 (the drone's radius + margin), an obstacle predicted within it also gets the
+// way over its top where the scene leaves room for it (Hazard::over), and a sideways way out
+// that ends against static geometry is marked (Hazard::side_blocked).
 std::vector<Hazard> closest_approaches(const Surroundings& s, const std::function<Vec3(double)>& drone_at, const Vec3& v,
-                                       double horizon, double reach);
+                                       double horizon, double reach, double need = 0);
 
 // Convex regions (oriented boxes) swept by each moving obstacle over the horizon, grown by
 // `grow` metres: the planner keeps paths out of where obstacles will be, not only where they are.

@@ -221,8 +221,13 @@ std::vector<Condition> conditions(const FilterState& x, const control::Quadrotor
   // or neither can be met (the solver then relaxes them together).
   std::vector<bool> keep(out.size(), true);
   const auto reachable = [&](const Condition& c) { return best_value(c.g, x.yaw) >= c.b - kFeasibilityTol; };
+  // The ways over obstacles' tops (Hazard::over) are left out here and considered below.
+  std::vector<bool> alternative_dropped(out.size(), false);
+  for (size_t i = 0; i < out.size(); ++i)
+    if (from[i]->over) alternative_dropped[i] = true, keep[i] = false;
   for (size_t i = 0; i < out.size(); ++i)
     for (size_t j = 0; j < out.size(); ++j) {
+      if (alternative_dropped[i] || alternative_dropped[j]) continue;
       const Hazard &hi = *from[i], &hj = *from[j];
       if (i == j || hi.kind != hj.kind || hi.index != hj.index || (hi.time > 0) == (hj.time > 0)) continue;
       if (hi.kind != HazardKind::Obstacle && hi.kind != HazardKind::Drone && hi.kind != HazardKind::Target) continue;
@@ -233,6 +238,29 @@ std::vector<Condition> conditions(const FilterState& x, const control::Quadrotor
       // alone (stress seed 2 episode 451: relaxed together, the drone fled ahead and was caught).
       if (!reachable(out[i]) && !reachable(out[j]) && hi.time == 0) keep[i] = false;
     }
+  // Over the top of an obstacle (Hazard::over, offered only where the scene leaves room above
+  // it) replaces its sideways closest approach when the climb is within reach and either the
+  // way out sideways runs into static geometry (Hazard::side_blocked) or no command within the
+  // limits meets the conditions with the sideways one while one meets them with the climb.
+  // Otherwise the sideways one governs, as before. A prop crossing at a drone hovering near a
+  // wall has its sideways way out into the wall: the drone braked against both, was pushed
+  // along the wall as the prop came on, and once neither could be met the relaxation chattered
+  // the vertical command and it never climbed (stress seed 1 episode 351: 0.145 m inside).
+  const auto feasible_with = [&](size_t drop, size_t add) {
+    std::vector<Row> rows = limit_rows(x.yaw);
+    for (size_t k = 0; k < out.size(); ++k)
+      if ((keep[k] && k != drop) || k == add) rows.push_back({out[k].g, out[k].b});
+    return project(rows, Vec3::Zero()).has_value();
+  };
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (!from[i]->over || !reachable(out[i])) continue;
+    for (size_t j = 0; j < out.size(); ++j) {
+      const Hazard& hj = *from[j];
+      if (!keep[j] || hj.over || hj.time <= 0 || hj.kind != from[i]->kind || hj.index != from[i]->index) continue;
+      if (radius + s.margin - hj.gap <= 0) continue;  // predicted clear of it: nothing to choose
+      if (hj.side_blocked || (!feasible_with(out.size(), out.size()) && feasible_with(j, i))) keep[j] = false, keep[i] = true;
+    }
+  }
   std::vector<Condition> kept;
   for (size_t i = 0; i < out.size(); ++i)
     if (keep[i]) kept.push_back(out[i]);
