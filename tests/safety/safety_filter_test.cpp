@@ -9,6 +9,7 @@
 
 #include "safety/prediction.hpp"
 #include "safety/safety_filter.hpp"
+#include "scene/scene.hpp"
 
 namespace dronecine::safety {
 namespace {
@@ -375,6 +376,35 @@ TEST(Prediction, ClosestApproachIsAcrossTheLineAtTheRightTime) {
   env.drones[0].velocity = Vec3::Zero();
   EXPECT_TRUE(closest_approaches(env, Vec3(0, 0.5, 1.5), Vec3::Zero(), 2.5, INFINITY).empty())
       << "nothing moves: the nearest point now is the closest";
+}
+
+// A thin wall 0.6 m beside a drone, a hazard running along the drone's side of it: the nearest
+// point out of its line with the end clear of the wall lies beyond the wall. The drone flies
+// straight at its escape point, so the way there must be clear too (stress seed 4 episode 162:
+// an escape goal across a wall, 0.064 m inside static geometry): it goes over the hazard instead.
+TEST(Prediction, EscapeNeverLeadsThroughAWall) {
+  // A closed slab x in [1, 1.05], y in [-5, 5], z in [0, 3], faces wound outwards.
+  const double xyz[] = {1, -5, 0, 1.05, -5, 0, 1.05, 5, 0, 1, 5, 0, 1, -5, 3, 1.05, -5, 3, 1.05, 5, 3, 1, 5, 3};
+  const int32_t tri[] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                         1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  scene::SceneSettings ss;
+  ss.floor_z = 0;
+  ss.ceiling_z = 4;
+  ss.bounds_margin = 5;
+  const scene::Scene sc(scene::mesh_from_arrays(xyz, 8, tri, 12, ss.import), ss);
+  Surroundings env;
+  env.scene = &sc;
+  env.drones.push_back({Vec3(0.2, -3, 1.5), Vec3(0, 2.0, 0), 0.3, 7});
+  const Vec3 p(0.4, 0, 1.5);
+  ASSERT_NEAR(sc.static_clearance(p), 0.6, 1e-6);
+  const auto threat = predict_threat(env, p, 2.5, 0.8);
+  ASSERT_TRUE(threat.has_value());
+  const auto q = escape_point(env, p, *threat, 2.5, 0.8, 0.55);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_LT(q->x(), 1.0 - 0.55 + 1e-9) << "on the drone's side of the wall";
+  for (int k = 0; k <= 20; ++k) EXPECT_GE(sc.static_clearance(p + (*q - p) * (k / 20.0)), 0.6 - 0.011) << "the way there, " << k;
+  EXPECT_GE(predicted_gap(env, *q, 2.5), 0.8);
+  EXPECT_GT(q->z(), p.z() + 1.0) << "over the hazard: sideways ends beyond the wall";
 }
 
 TEST(Prediction, EscapeGoesSidewaysOffAMovingObstaclesLineNeverTowardsIt) {

@@ -18,6 +18,9 @@ constexpr double kStill = 0.05;
 constexpr double kEscapeStep = 0.1;
 constexpr double kEscapeReach = 6.0;
 constexpr double kVerticalCost = 2.0;
+// m: how much nearer static geometry than where it starts an escape's straight way may pass
+// (the samples along it are 0.1 m apart; a way along a wall keeps about its distance).
+constexpr double kWayTolerance = 0.01;
 
 // Step of the central differences that give a predicted gap's outward direction (the actor
 // capsule and boxes have no nearest point at hand once moved on).
@@ -114,9 +117,22 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
   for (double dist = kEscapeStep; dist <= kEscapeReach + 1e-9; dist += kEscapeStep)
     for (const Vec3& dir : directions) candidates.push_back({dist * (std::abs(dir.z()) > 0.5 ? kVerticalCost : 1.0), dir * dist});
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // The way there must be clear too, not only the end: the drone flies straight at its escape
+  // point, and one beyond a wall or a set piece led it into that (stress seed 4 episode 162:
+  // 0.064 m inside static geometry, escaping from an actor). Along the way the drone may not
+  // come nearer static geometry than static_need, or than it is now where it starts nearer.
+  const double start_gap = s.scene ? s.scene->static_clearance(p) : std::numeric_limits<double>::infinity();
+  const double way_need = std::min(static_need, start_gap - kWayTolerance);
+  const auto way_free = [&](const Vec3& q) {
+    if (!s.scene) return true;
+    const int n = static_cast<int>(std::ceil((q - p).norm() / kEscapeStep));
+    for (int k = 1; k < n; ++k)
+      if (s.scene->static_clearance(p + (q - p) * (static_cast<double>(k) / n)) < way_need) return false;
+    return true;
+  };
   for (const auto& [cost, offset] : candidates) {
     const Vec3 q = p + offset;
-    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need) return q;
+    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need && way_free(q)) return q;
   }
   return std::nullopt;
 }
