@@ -113,26 +113,38 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
   }
   // Nearest first, where a metre up counts kVerticalCost metres sideways: the AR.Drone climbs
   // at 1 m/s but accelerates sideways at 2 m/s^2, and a hazard arriving fast is left sideways.
-  std::vector<std::pair<double, Vec3>> candidates;
-  for (double dist = kEscapeStep; dist <= kEscapeReach + 1e-9; dist += kEscapeStep)
-    for (const Vec3& dir : directions) candidates.push_back({dist * (std::abs(dir.z()) > 0.5 ? kVerticalCost : 1.0), dir * dist});
-  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  struct Candidate {
+    double cost;
+    size_t dir;
+    int steps;  // distance in kEscapeStep
+  };
+  std::vector<Candidate> candidates;
+  const int max_steps = static_cast<int>(std::round(kEscapeReach / kEscapeStep));
+  for (int k = 1; k <= max_steps; ++k)
+    for (size_t i = 0; i < directions.size(); ++i)
+      candidates.push_back({k * kEscapeStep * (std::abs(directions[i].z()) > 0.5 ? kVerticalCost : 1.0), i, k});
+  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.cost < b.cost; });
   // The way there must be clear too, not only the end: the drone flies straight at its escape
   // point, and one beyond a wall or a set piece led it into that (stress seed 4 episode 162:
   // 0.064 m inside static geometry, escaping from an actor). Along the way the drone may not
   // come nearer static geometry than static_need, or than it is now where it starts nearer.
+  // Every candidate of a direction lies on one ray from p, so each ray is walked once, lazily
+  // (at most kEscapeReach / kEscapeStep static queries a direction: dc_step stays bounded).
   const double start_gap = s.scene ? s.scene->static_clearance(p) : std::numeric_limits<double>::infinity();
   const double way_need = std::min(static_need, start_gap - kWayTolerance);
-  const auto way_free = [&](const Vec3& q) {
+  std::vector<int> walked(directions.size(), 0);               // samples 1..walked checked clear
+  std::vector<bool> blocked(directions.size(), false);         // a sample at walked + 1 is not
+  const auto way_free = [&](size_t dir, int steps) {
     if (!s.scene) return true;
-    const int n = static_cast<int>(std::ceil((q - p).norm() / kEscapeStep));
-    for (int k = 1; k < n; ++k)
-      if (s.scene->static_clearance(p + (q - p) * (static_cast<double>(k) / n)) < way_need) return false;
-    return true;
+    while (!blocked[dir] && walked[dir] < steps - 1) {
+      if (s.scene->static_clearance(p + directions[dir] * ((walked[dir] + 1) * kEscapeStep)) < way_need) blocked[dir] = true;
+      else ++walked[dir];
+    }
+    return walked[dir] >= steps - 1;
   };
-  for (const auto& [cost, offset] : candidates) {
-    const Vec3 q = p + offset;
-    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need && way_free(q)) return q;
+  for (const Candidate& c : candidates) {
+    const Vec3 q = p + directions[c.dir] * (c.steps * kEscapeStep);
+    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need && way_free(c.dir, c.steps)) return q;
   }
   return std::nullopt;
 }
