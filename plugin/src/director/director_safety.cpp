@@ -108,11 +108,14 @@ void Director::guard(const safety::Surroundings& env, Drone& d) {
   if (threat) {
     d.out.threat_kind = static_cast<int>(threat->kind);
     d.out.threat_time = threat->time;
-    const bool keep = d.dodge && safety::predicted_gap(at_goal, *d.dodge, safety_.horizon) >= need_soon;
+    // The dodge point is a fixed point, not placed by the actors: it is kept clear of their
+    // predictions too (stress seed 4 episode 343: a framing drone dodging a prop flew to a point
+    // an actor was running at and met it, 0.043 m inside).
+    const bool keep = d.dodge && safety::predicted_gap(env, *d.dodge, safety_.horizon) >= need_soon;
     if (!keep) {
-      auto q = safety::escape_point(at_goal, goal, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
+      auto q = safety::escape_point(env, goal, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
       // No dodge point near the goal: stay clear from where the drone is.
-      if (!q) q = safety::escape_point(at_goal, p, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
+      if (!q) q = safety::escape_point(env, p, *threat, safety_.horizon, need_soon + kDodgeHysteresis, need_now);
       if (q) d.dodge = q;
     }
     d.out.dodging = d.dodge.has_value();
