@@ -93,8 +93,10 @@ set_tests_properties(stress_small PROPERTIES TIMEOUT 600)
 # 1:348 to 3:422: contacts on 0c7c7f4, none once the filter owns the yaw while it binds; 3:47: a
 # contact with that alone, none with the standoff from moving actors. 3:76 failed (exit status 1)
 # while dc_step refused two coincident framed targets; it holds the framing now. 1:351: a box
-# pinning a drone against a wall, none once the filter takes the way over the top.
-foreach(case IN ITEMS 1:84 1:211 1:268 1:389 1:477 2:9 2:127 2:140 2:196 2:200 2:451 1:348 1:468 3:235 3:409 3:422 3:47 3:76 1:351)
+# pinning a drone against a wall, none once the filter takes the way over the top. 4:343, 3:1,
+# 4:118: framing drones dodging props towards running actors, none once dodge points are
+# kept clear of the actors too.
+foreach(case IN ITEMS 1:84 1:211 1:268 1:389 1:477 2:9 2:127 2:140 2:196 2:200 2:451 1:348 1:468 3:235 3:409 3:422 3:47 3:76 1:351 4:343 3:1 4:118)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 seed)
   list(GET parts 1 episode)
