@@ -107,7 +107,10 @@ TEST(SafetyScenario, StressEpisodeDroneFlyingAtAnActorBrakes) {
   const SafetyTally t = tally_safety(run.drones()[0]);  // margin: the default 0.2 m
   EXPECT_EQ(t.contact_ticks(), 0);
   EXPECT_GE(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius);
-  EXPECT_LT(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius + 0.5) << "the actor did come close";
+  // Since 2026-12-25 the dodge point is kept clear of the actors' predictions too, and the drone
+  // no longer flies at the actor (1.06 m from it at the closest; this asked for under 0.85 m): the
+  // braking rule this scenario came to is tested on its own (tests/safety, FilterWaysOut).
+  EXPECT_GE(t.kind[DC_HAZARD_TARGET].min_clearance, t.radius + 0.2) << "outside radius + margin of the actor";
   EXPECT_GT(t.filtered, 0) << "the filter acted";
 }
 

@@ -217,6 +217,32 @@ TEST(FilterClosedLoop, StepsOutOfTheLineOfAHazardFasterThanItCanFlee) {
   EXPECT_GT(d.p.y(), 0.1) << "on the side it already was";
 }
 
+// A drone flying at 2 m/s at an actor standing in its way (stress seed 1 episode 0, whose
+// scenario no longer comes to this since its dodge point is kept clear of the actor): stepping
+// out of the actor's line in time is out of reach, braking is not, so only the braking
+// condition is kept and the filtered command meets it. While the braking condition was dropped
+// whenever a closest approach lay ahead, the drone stepped aside too late: 0.2 m inside.
+TEST(FilterWaysOut, BrakesWhereSteppingAsideComesTooLate) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3::Zero(), Vec3(2, 0, 0), 0, Vec3::Zero()};
+  Hazard now;
+  now.kind = HazardKind::Target;
+  now.index = 1;
+  now.normal = Vec3(-1, 0, 0);
+  now.gap = 1.95;  // room to brake from 2 m/s at 70 % of the tilt, not without a command
+  Hazard ahead = now;
+  ahead.normal = Vec3(0, 1, 0);
+  ahead.gap = -0.3;  // the drone's path runs through it
+  ahead.time = 0.6;
+  const auto kept = conditions(x, m, 1.0 / 30, 0.35, {now, ahead}, s);
+  ASSERT_EQ(kept.size(), 1u) << "one way out is reachable, the other not";
+  EXPECT_NEAR(kept[0].g.normalized().x(), -1.0, 1e-9) << "the braking one";
+  const auto res = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {now, ahead}, s);
+  EXPECT_LE(res.worst_excess, 1e-9) << "braking meets it";
+  EXPECT_LT(command_vector(res.command, 0).x(), -0.3) << "it brakes";
+}
+
 // A prop crossing at a drone that hovers radius + margin from a wall, its sideways way out
 // pointing into the wall (stress seed 1 episode 351): the sideways closest approach cannot be
 // met with the wall's condition, the way over the prop's top can, so the filter climbs and meets
