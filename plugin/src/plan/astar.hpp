@@ -12,61 +12,20 @@
 
 namespace dronecine::plan {
 
-class SearchSpace {
+// The open list: a 4-ary min-heap on (priority, state id). Pops come out in exactly the
+// (priority, id) order std::priority_queue of pairs gave, so expansions and tie-breaks are
+// unchanged, with half the levels to sift through (the pop was a quarter of a tau search).
+// Stale entries are the caller's to skip (lazy deletion).
+class OpenList {
  public:
-  void reset(size_t n) {
-    if (state_.size() < n) {
-      state_.assign(n, State{});
-      stamp_ = 0;
-    }
-    if (++stamp_ >= (1u << 31)) {
-      for (State& s : state_) s.mark = 0;
-      stamp_ = 1;
-    }
-    heap_.clear();
-  }
-  bool seen(size_t i) const { return (state_[i].mark >> 1) == stamp_; }
-  double g(size_t i) const { return seen(i) ? state_[i].g : INFINITY; }
-  int64_t parent(size_t i) const { return state_[i].parent; }
-  bool closed(size_t i) const { return state_[i].mark == (stamp_ << 1 | 1u); }
-
-  // True when relax(i, g, ...) would record g: i is new, or open with a higher cost.
-  bool improves(size_t i, double g) const {
-    const State& s = state_[i];
-    return !((s.mark >> 1) == stamp_ && ((s.mark & 1u) || s.g <= g));
-  }
-  // Records a better cost for i and queues it with priority f.
-  bool relax(size_t i, double g, int64_t parent, double f) {
-    if (!improves(i, g)) return false;
-    State& s = state_[i];
-    if ((s.mark >> 1) != stamp_) s.mark = stamp_ << 1;
-    s.g = g;
-    s.parent = static_cast<int32_t>(parent);
-    push({f, static_cast<int64_t>(i)});
-    return true;
-  }
-  // Next open node with the lowest priority, or -1 when the open list is empty.
-  int64_t pop() {
-    while (!heap_.empty()) {
-      const int64_t i = heap_.front().id;
-      pop_front();
-      if (!(state_[i].mark & 1u)) {
-        state_[i].mark |= 1u;
-        return i;
-      }
-    }
-    return -1;
-  }
-
- private:
-  // The open list: a 4-ary min-heap on (priority, state id). Pops come out in exactly the
-  // (priority, id) order std::priority_queue of pairs gave, so expansions and tie-breaks are
-  // unchanged, with half the levels to sift through (the pop was a quarter of a tau search).
   struct Item {
     double f;
     int64_t id;
     bool operator<(const Item& o) const { return f < o.f || (f == o.f && id < o.id); }
   };
+  bool empty() const { return heap_.empty(); }
+  void clear() { heap_.clear(); }
+  const Item& front() const { return heap_.front(); }
   void push(Item it) {
     size_t k = heap_.size();
     heap_.push_back(it);
@@ -97,6 +56,61 @@ class SearchSpace {
     }
     heap_[k] = last;
   }
+
+ private:
+  std::vector<Item> heap_;
+};
+
+class SearchSpace {
+ public:
+  void reset(size_t n) {
+    if (state_.size() < n) {
+      state_.assign(n, State{});
+      stamp_ = 0;
+    }
+    if (++stamp_ >= (1u << 31)) {
+      for (State& s : state_) s.mark = 0;
+      stamp_ = 1;
+    }
+    heap_.clear();
+  }
+  bool seen(size_t i) const { return (state_[i].mark >> 1) == stamp_; }
+  double g(size_t i) const { return seen(i) ? state_[i].g : INFINITY; }
+  int64_t parent(size_t i) const { return state_[i].parent; }
+  bool closed(size_t i) const { return state_[i].mark == (stamp_ << 1 | 1u); }
+
+  // True when relax(i, g, ...) would record g: i is new, or open with a higher cost.
+  bool improves(size_t i, double g) const {
+    const State& s = state_[i];
+    return !((s.mark >> 1) == stamp_ && ((s.mark & 1u) || s.g <= g));
+  }
+  // Records a better cost for i and queues it with priority f.
+  bool relax(size_t i, double g, int64_t parent, double f) {
+    if (!improves(i, g)) return false;
+    State& s = state_[i];
+    if ((s.mark >> 1) != stamp_) s.mark = stamp_ << 1;
+    s.g = g;
+    s.parent = static_cast<int32_t>(parent);
+    heap_.push({f, static_cast<int64_t>(i)});
+    return true;
+  }
+  // A hint that state i is about to be read: a search that knows its successors can have
+  // their records fetched in parallel instead of one cache miss after the other.
+  void prefetch(size_t i) const { __builtin_prefetch(state_.data() + i); }
+  // Next open node with the lowest priority, or -1 when the open list is empty.
+  int64_t pop() {
+    while (!heap_.empty()) {
+      const int64_t i = heap_.front().id;
+      heap_.pop_front();
+      if (!(state_[i].mark & 1u)) {
+        state_[i].mark |= 1u;
+        return i;
+      }
+    }
+    return -1;
+  }
+
+ private:
   // One 16-byte record per state, so a relaxation touches one cache line instead of four
   // arrays, and four states share a line (a sketch's virtual nodes (n, m..m+W) lie side by
   // side). State ids fit 31 bits: the sketch planner caps virtual nodes at 64 M.
@@ -107,7 +121,7 @@ class SearchSpace {
   };
   std::vector<State> state_;
   uint32_t stamp_ = 0;
-  std::vector<Item> heap_;
+  OpenList heap_;
 };
 
 struct SearchOutcome {

@@ -9,6 +9,7 @@
 #include "plan/astar.hpp"
 #include "plan/endpoints.hpp"
 #include "plan/path.hpp"
+#include "plan/sketch_space.hpp"
 
 namespace dronecine::plan {
 
@@ -56,6 +57,7 @@ class Planner {
 
  private:
   SearchSpace ws_;
+  SketchSpace sketch_;
   // tau-space coordinates (alpha, phi, theta, z) of roadmap nodes, kept across plans: entry i
   // is valid while tau_valid_[i] == tau_stamp_, and the stamp changes with the targets (count,
   // A, B or A's yaw, d_S, compared bit for bit) and with the roadmap instance. Start and goal

@@ -54,24 +54,21 @@ class SketchSearch {
     bool exact = connect_endpoint(in_, s_.front(), start_) == EndpointState::Ok;
     has_goal_ = connect_endpoint(in_, s_.back(), goal_) == EndpointState::Ok;
     exact = exact && has_goal_;
-    pl_.ws_.reset(static_cast<size_t>((n_ + 2) * m_));
+    pl_.sketch_.reset(static_cast<size_t>((n_ + 2) * m_));
     mark_goal_links();
     const auto sources = seeds();
     if (sources.empty()) return status(out, PlanStatus::NoPath);
-    const auto res = best_first(
-        pl_.ws_, sources, [&](int64_t v) { return has_goal_ ? v == goal_state() : v % m_ == m_ - 1; },
-        [&](int64_t v, auto&& relax) { expand(v, relax); },
-        [&](int64_t v, double g) { return potential(v, g); }, req_.max_expansions);
+    const auto res = search(sources);
     out.expansions = res.expansions;
     if (res.timeout) return status(out, PlanStatus::Timeout);
     if (res.goal < 0) return status(out, PlanStatus::NoPath);
-    for (int64_t v : trace_back(pl_.ws_, res.goal)) {
+    for (int64_t v : pl_.sketch_.trace_back(res.goal)) {
       const auto id = static_cast<int32_t>(v / m_);
       out.nodes.push_back(id == n_ ? kStartNode : id == n_ + 1 ? kGoalNode : id);
       out.points.push_back(position(id));
       out.sketch_index.push_back(static_cast<int32_t>(v % m_));
     }
-    out.cost = pl_.ws_.g(res.goal);
+    out.cost = pl_.sketch_.g(static_cast<size_t>(res.goal));
     out.length = polyline_length(out.points);
     out.status = exact && out.nodes.front() == kStartNode && out.nodes.back() == kGoalNode ? PlanStatus::Exact
                                                                                           : PlanStatus::Approximate;
@@ -92,8 +89,39 @@ class SketchSearch {
     return m == 0 ? g : g / static_cast<double>(m);
   }
 
-  Vec3 position(int32_t id) const {
-    return id == n_ ? start_.p : id == n_ + 1 ? goal_.p : in_.map.portals()[id].centre;
+  Vec3 position(int32_t id) const { return id == n_ ? start_.p : id == n_ + 1 ? goal_.p : in_.map.node_centre(id); }
+
+  bool is_goal(int64_t v) const { return has_goal_ ? v == goal_state() : v % m_ == m_ - 1; }
+
+  // best_first (astar.hpp) on the sketch's own states (sketch_space.hpp), with the relaxation
+  // inlined: successors come a window at a time, the index of each is known (no division to
+  // recover it for the potential), and a state that cannot improve on g_u is passed over
+  // before its distance is computed. Expansions, their order and every recorded cost are
+  // best_first's (tests/plan/plan_golden_test.cpp holds the plans from before).
+  SearchOutcome search(const std::vector<std::pair<int64_t, double>>& sources) {
+    SketchSpace& ws = pl_.sketch_;
+    SearchOutcome out;
+    for (const auto& [v, g] : sources)
+      if (ws.improves(static_cast<size_t>(v), g)) ws.relax(static_cast<size_t>(v), g, -1, potential(v, g));
+    for (int64_t v = ws.pop(); v >= 0; v = ws.pop()) {
+      if (is_goal(v)) {
+        out.goal = v;
+        return out;
+      }
+      if (++out.expansions > req_.max_expansions) {
+        out.timeout = true;
+        return out;
+      }
+      expand(v);
+    }
+    return out;
+  }
+
+  // The cost g_u + c is recorded when it improves state v, at sketch index ms > 0.
+  void relax(int64_t v, int64_t ms, double c) {
+    const double gv = g_u_ + c;
+    if (pl_.sketch_.improves(static_cast<size_t>(v), gv))
+      pl_.sketch_.relax(static_cast<size_t>(v), gv, v_, gv / static_cast<double>(ms));
   }
 
   void mark_goal_links() {
@@ -124,26 +152,45 @@ class SketchSearch {
     return out;
   }
 
-  // Successor (to, m_s) for every m_s in the window.
-  template <typename Relax>
-  void window(Relax& relax, int32_t to, int64_t mb) {
+  // Successor (to, m_s) for every m_s in the window. Costs are >= 0 and fl(g_u + c) >= g_u,
+  // so a state already at most g_u (or closed) cannot improve: its distance is not computed.
+  void window(int32_t to, int64_t mb) {
     const Vec3 p = position(to);
     const int64_t hi = std::min<int64_t>(m_ - 1, mb + req_.window);
-    for (int64_t ms = mb + 1; ms <= hi; ++ms) relax(static_cast<int64_t>(to) * m_ + ms, (ms - mb) * (s_[ms] - p).norm());
+    const int64_t base = static_cast<int64_t>(to) * m_;
+    for (int64_t ms = mb + 1; ms <= hi; ++ms) {
+      if (!pl_.sketch_.improves(static_cast<size_t>(base + ms), g_u_)) continue;
+      relax(base + ms, ms, (ms - mb) * (s_[ms] - p).norm());
+    }
   }
 
-  template <typename Relax>
-  void expand(int64_t v, Relax& relax) {
+  // Every neighbour's window fetched before any is read: the misses overlap instead of
+  // queueing behind one another.
+  void prefetch_windows(int32_t u, int64_t mb) const {
+    const auto& map = in_.map;
+    const int64_t hi = std::min<int64_t>(m_ - 1, mb + req_.window);
+    for (const int32_t s : map.node_spheres(u))
+      for (const int32_t* q = map.portals_begin(s); q != map.portals_end(s); ++q) {
+        const int64_t base = static_cast<int64_t>(*q) * m_;
+        pl_.sketch_.prefetch(static_cast<size_t>(base + mb + 1));
+        pl_.sketch_.prefetch(static_cast<size_t>(base + hi));
+      }
+  }
+
+  void expand(int64_t v) {
     const auto u = static_cast<int32_t>(v / m_);
     const int64_t mb = v % m_;
     if (u == n_ + 1) return;
+    v_ = v;
+    g_u_ = pl_.sketch_.g(static_cast<size_t>(v));
     if (u == n_) {
-      for (const Link& l : start_.links) window(relax, l.node, mb);
-      if (has_goal_ && direct_link(in_, start_, goal_) && mb + req_.window >= m_ - 1) window_goal(relax, mb);
+      for (const Link& l : start_.links) window(l.node, mb);
+      if (has_goal_ && direct_link(in_, start_, goal_) && mb + req_.window >= m_ - 1) window_goal(mb);
       return;
     }
     const auto& map = in_.map;
     const auto& obstacles = in_.scene.obstacles();
+    prefetch_windows(u, mb);
     // u's edges in the edge list's order, read from its two spheres' portal lists (as the
     // framing planner does: 4 bytes an entry instead of a 16-byte edge record).
     const double dr = map.params().drone_radius;
@@ -151,10 +198,10 @@ class SketchSearch {
       const bool touched = in_.tags.sphere_blocked(s);
       for (const int32_t* q = map.portals_begin(s); q != map.portals_end(s); ++q)
         if (*q != u && in_.tags.node_ok(*q) &&
-            (!touched || in_.tags.segment_clear(obstacles, map.portals()[u].centre, map.portals()[*q].centre, dr)))
-          window(relax, *q, mb);
+            (!touched || in_.tags.segment_clear(obstacles, map.node_centre(u), map.node_centre(*q), dr)))
+          window(*q, mb);
     }
-    if (has_goal_ && pl_.goal_mark_[u] == pl_.goal_stamp_ && mb + req_.window >= m_ - 1) window_goal(relax, mb);
+    if (has_goal_ && pl_.goal_mark_[u] == pl_.goal_stamp_ && mb + req_.window >= m_ - 1) window_goal(mb);
   }
 
   // The inserted goal only exists at the last sketch index; when it exists the search ends
@@ -162,10 +209,9 @@ class SketchSearch {
   int64_t goal_state() const { return static_cast<int64_t>(n_ + 1) * m_ + (m_ - 1); }
   // Successors advance the sketch index strictly (paper: m_s > m_b), the goal included: a
   // node already at the last index cannot be followed by the goal.
-  template <typename Relax>
-  void window_goal(Relax& relax, int64_t mb) {
+  void window_goal(int64_t mb) {
     if (mb >= m_ - 1) return;
-    relax(goal_state(), (m_ - 1 - mb) * (s_.back() - goal_.p).norm());
+    relax(goal_state(), m_ - 1, (m_ - 1 - mb) * (s_.back() - goal_.p).norm());
   }
 
   Planner& pl_;
@@ -176,6 +222,8 @@ class SketchSearch {
   const int64_t m_;
   Endpoint start_, goal_;
   bool has_goal_ = false;
+  int64_t v_ = -1;  // the state being expanded, and its cost
+  double g_u_ = 0;
 };
 
 Path Planner::plan_sketch(const PlanInputs& in, const std::vector<Vec3>& sketch, const SketchRequest& req) {

@@ -94,6 +94,8 @@ void Roadmap::derive_edges() {
   }
   node_spheres_.resize(portals_.size());
   for (int32_t k = 0; k < node_count(); ++k) node_spheres_[k] = {portals_[k].sphere_a, portals_[k].sphere_b};
+  node_centres_.resize(portals_.size());
+  for (int32_t k = 0; k < node_count(); ++k) node_centres_[k] = portals_[k].centre;
   edge_offset_.assign(node_count() + 1, 0);
   for (int32_t k = 0; k < node_count(); ++k) {
     const Portal& p = portals_[k];

@@ -100,6 +100,9 @@ class Roadmap {
   // The two spheres of a portal (sphere_a, sphere_b), 8 bytes a node: a search reads them per
   // expansion, and the 64-byte Portal records would cost a cache miss each.
   const std::array<int32_t, 2>& node_spheres(int32_t node) const { return node_spheres_[node]; }
+  // A portal's centre, 24 bytes a node (the same value as portals()[node].centre): searches
+  // read it for every node they first see, and the 64-byte records are a cache miss each.
+  const Vec3& node_centre(int32_t node) const { return node_centres_[node]; }
   // Portals lying on a sphere. A portal's edges are the other portals of its sphere_a, then of
   // its sphere_b, in these lists' order.
   const int32_t* portals_begin(int32_t sphere) const { return sphere_portals_.data() + sphere_offset_[sphere]; }
@@ -130,6 +133,7 @@ class Roadmap {
   std::shared_ptr<const VisibilityRows> visibility_;
   std::vector<Portal> portals_;
   std::vector<std::array<int32_t, 2>> node_spheres_;
+  std::vector<Vec3> node_centres_;
   std::vector<int32_t> edge_offset_;
   std::vector<Edge> edges_;
   std::vector<int32_t> sphere_offset_;
