@@ -133,8 +133,9 @@ struct SearchOutcome {
 // expand(u, relax) calls relax(v, edge_cost) for each successor; priority(v, g) orders the
 // open list for state v reached with cost g: g + h(v) for A*, g for Dijkstra, and the
 // sketch planner's own potential.
-template <typename IsGoal, typename Expand, typename Priority>
-SearchOutcome best_first(SearchSpace& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
+// Space: SearchSpace, or a planner's own states with its interface (framing_space.hpp).
+template <typename Space, typename IsGoal, typename Expand, typename Priority>
+SearchOutcome best_first(Space& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
                          Expand&& expand, Priority&& priority, int64_t max_expansions) {
   SearchOutcome out;
   for (const auto& [s, g] : sources) ws.relax(s, g, -1, priority(s, g));
@@ -158,14 +159,15 @@ SearchOutcome best_first(SearchSpace& ws, const std::vector<std::pair<int64_t, d
 }
 
 // A* proper: h(v) must be admissible for the first goal popped to be optimal.
-template <typename IsGoal, typename Expand, typename Heuristic>
-SearchOutcome astar(SearchSpace& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
+template <typename Space, typename IsGoal, typename Expand, typename Heuristic>
+SearchOutcome astar(Space& ws, const std::vector<std::pair<int64_t, double>>& sources, IsGoal&& is_goal,
                     Expand&& expand, Heuristic&& h, int64_t max_expansions) {
   return best_first(ws, sources, is_goal, expand, [&](int64_t v, double g) { return g + h(v); }, max_expansions);
 }
 
 // State ids from a goal back to its source.
-inline std::vector<int64_t> trace_back(const SearchSpace& ws, int64_t goal) {
+template <typename Space>
+std::vector<int64_t> trace_back(const Space& ws, int64_t goal) {
   std::vector<int64_t> chain;
   for (int64_t s = goal; s >= 0; s = ws.parent(s)) chain.push_back(s);
   return {chain.rbegin(), chain.rend()};

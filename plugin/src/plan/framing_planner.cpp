@@ -100,18 +100,18 @@ class FramingSearch {
     if (!direct_ && (start_.links.empty() || goal_.links.empty())) return status(out, PlanStatus::NoPath);
     prepare();
     const auto res = astar(
-        pl_.ws_, {{n_, 0.0}}, [&](int64_t u) { return u == n_ + 1; },
+        pl_.fs_, {{n_, 0.0}}, [&](int64_t u) { return u == n_ + 1; },
         [&](int64_t u, auto&& relax) { expand(static_cast<int32_t>(u), relax); },
         [&](int64_t v) { return heuristic(static_cast<int32_t>(v)); }, req_.max_expansions);
     out.expansions = res.expansions;
     if (res.timeout) return status(out, PlanStatus::Timeout);
     if (res.goal < 0) return status(out, PlanStatus::NoPath);
-    for (int64_t s : trace_back(pl_.ws_, res.goal)) {
+    for (int64_t s : trace_back(pl_.fs_, res.goal)) {
       const auto id = static_cast<int32_t>(s);
       out.nodes.push_back(id == n_ ? kStartNode : id == n_ + 1 ? kGoalNode : id);
       out.points.push_back(position(id));
     }
-    out.cost = pl_.ws_.g(res.goal);
+    out.cost = pl_.fs_.g(res.goal);
     out.length = polyline_length(out.points);
     out.status = PlanStatus::Exact;
     return out;
@@ -125,14 +125,13 @@ class FramingSearch {
 
   void prepare() {
     const size_t total = static_cast<size_t>(n_) + 2;
-    pl_.ws_.reset(total);
-    if (pl_.via_sphere_.size() < total) pl_.via_sphere_.resize(total, -1);
+    pl_.fs_.reset(total);
     if (pl_.goal_mark_.size() < total) {
       pl_.goal_mark_.assign(total, 0);
       pl_.goal_link_.resize(total);
       pl_.goal_link_sphere_.resize(total);
     }
-    if (req_.metric == Metric::Tau) prepare_tau_cache(total);
+    if (req_.metric == Metric::Tau) prepare_tau_cache();
     ++pl_.goal_stamp_;
     for (const Link& l : goal_.links) {
       pl_.goal_mark_[l.node] = pl_.goal_stamp_;
@@ -146,12 +145,12 @@ class FramingSearch {
   }
 
   Vec3 position(int32_t id) const {
-    return id == n_ ? req_.start : id == n_ + 1 ? req_.goal : in_.map.portals()[id].centre;
+    return id == n_ ? req_.start : id == n_ + 1 ? req_.goal : in_.map.node_centre(id);
   }
 
   // The cached coordinates survive this plan when the next one has the same targets and
   // roadmap; anything else invalidates every entry.
-  void prepare_tau_cache(size_t total) {
+  void prepare_tau_cache() {
     Planner::TauKey key{};
     key[0] = req_.target_count;
     key[1] = req_.target_a.x(), key[2] = req_.target_a.y(), key[3] = req_.target_a.z();
@@ -163,15 +162,11 @@ class FramingSearch {
     const uint64_t instance = in_.map.instance();
     std::memcpy(&key[9], &instance, sizeof(instance));
     const bool same = pl_.tau_key_set_ && std::memcmp(key.data(), pl_.tau_key_.data(), sizeof(key)) == 0;
-    if (pl_.tau_.size() < total) {
-      pl_.tau_.resize(total);
-      pl_.tau_valid_.resize(total, 0);
-    }
     if (!same) {
       pl_.tau_key_ = key;
       pl_.tau_key_set_ = true;
       if (++pl_.tau_stamp_ == 0) {
-        std::fill(pl_.tau_valid_.begin(), pl_.tau_valid_.end(), 0);
+        pl_.fs_.clear_tau();
         pl_.tau_stamp_ = 1;
       }
     }
@@ -180,14 +175,15 @@ class FramingSearch {
 
   void compute_tau(int32_t id) {
     const Vec4 t = tau_space_.at(position(id));
-    for (int k = 0; k < 4; ++k) pl_.tau_[id].tau[k] = t[k];
-    pl_.tau_valid_[id] = pl_.tau_stamp_;
+    auto& node = pl_.fs_.node(id);
+    for (int k = 0; k < 4; ++k) node.tau[k] = t[k];
+    node.tau_valid = pl_.tau_stamp_;
   }
 
   // A state seen in this plan had its coordinates validated when it was first relaxed.
   const double* tau(int32_t id) {
-    if (!pl_.ws_.seen(id) && pl_.tau_valid_[id] != pl_.tau_stamp_) compute_tau(id);
-    return pl_.tau_[id].tau;
+    if (!pl_.fs_.seen(id) && pl_.fs_.node(id).tau_valid != pl_.tau_stamp_) compute_tau(id);
+    return pl_.fs_.node(id).tau;
   }
 
   // O(i, j) of the paper: how much the targets are hidden from the sphere holding the arc.
@@ -208,21 +204,21 @@ class FramingSearch {
   template <typename Relax>
   void relax_arc(Relax& relax, const double* tau_i, int32_t j, int32_t sphere, double metres) {
     // The heuristic is consistent, so a closed node never improves: skip its tau evaluation.
-    if (pl_.ws_.closed(j)) return;
+    if (pl_.fs_.closed(j)) return;
     const double d = req_.metric == Metric::Euclidean ? metres : tau_space_.distance(tau_i, tau(j));
     // w >= 1, so fl(w d) >= d and g_u + d bounds the new cost from below (exactly, in floating
     // point too): when even that does not improve j, skip the occlusion lookup (a random byte
     // of the n x n visibility matrix).
-    if (!pl_.ws_.improves(j, g_u_ + d)) return;
+    if (!pl_.fs_.improves(j, g_u_ + d)) return;
     record(relax, j, sphere, weight(sphere) * d);
   }
 
   // relax_arc for a tau arc between portals of one sphere, whose weight w the caller took once.
   template <typename Relax>
   void relax_tau(Relax& relax, const double* tau_i, int32_t j, int32_t sphere, double w) {
-    if (pl_.ws_.closed(j)) return;
+    if (pl_.fs_.closed(j)) return;
     const double d = tau_space_.distance(tau_i, tau(j));
-    if (!pl_.ws_.improves(j, g_u_ + d)) return;
+    if (!pl_.fs_.improves(j, g_u_ + d)) return;
     record(relax, j, sphere, w * d);
   }
 
@@ -231,8 +227,8 @@ class FramingSearch {
   // The arc's sphere is kept with the cost it gives j: sphere_reached_through reads it back.
   template <typename Relax>
   void record(Relax& relax, int32_t j, int32_t sphere, double c) {
-    if (!std::isfinite(c) || !pl_.ws_.improves(j, g_u_ + c)) return;
-    pl_.via_sphere_[j] = sphere;
+    if (!std::isfinite(c) || !pl_.fs_.improves(j, g_u_ + c)) return;
+    pl_.fs_.node(j).via_sphere = sphere;
     relax(j, c);
   }
 
@@ -243,9 +239,9 @@ class FramingSearch {
   // when s is untouched by obstacles and regions: then p -> j is as usable as u -> j.
   // -1 when nothing can be skipped (u reached from the start, or s touched).
   int32_t sphere_reached_through(int32_t u) const {
-    const int64_t p = pl_.ws_.parent(u);
+    const int64_t p = pl_.fs_.parent(u);
     if (p < 0 || p >= n_) return -1;
-    const int32_t s = pl_.via_sphere_[u];
+    const int32_t s = pl_.fs_.node(u).via_sphere;
     return in_.tags.sphere_blocked(s) ? -1 : s;
   }
 
@@ -254,7 +250,7 @@ class FramingSearch {
     const auto& map = in_.map;
     const int32_t goal = n_ + 1;
     const double* tu = req_.metric == Metric::Tau ? tau(u) : nullptr;
-    g_u_ = pl_.ws_.g(u);
+    g_u_ = pl_.fs_.g(u);
     if (u == n_) {
       for (const Link& l : start_.links) relax_arc(relax, tu, l.node, l.sphere >= 0 ? l.sphere : start_.occlusion_sphere, l.length);
       if (direct_) relax_arc(relax, tu, goal, start_.spheres.front(), (req_.goal - req_.start).norm());
@@ -273,7 +269,7 @@ class FramingSearch {
         const double w = weight(s);
         for (const int32_t* q = map.portals_begin(s); q != map.portals_end(s); ++q)
           if (*q != u && in_.tags.node_ok(*q) &&
-              (!touched || in_.tags.segment_clear(obstacles, map.portals()[u].centre, map.portals()[*q].centre, dr)))
+              (!touched || in_.tags.segment_clear(obstacles, map.node_centre(u), map.node_centre(*q), dr)))
             relax_tau(relax, tu, *q, s, w);
       }
     } else {

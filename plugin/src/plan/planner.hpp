@@ -8,6 +8,7 @@
 
 #include "plan/astar.hpp"
 #include "plan/endpoints.hpp"
+#include "plan/framing_space.hpp"
 #include "plan/path.hpp"
 #include "plan/sketch_space.hpp"
 
@@ -56,25 +57,17 @@ class Planner {
   Path plan_sketch(const PlanInputs& in, const std::vector<Vec3>& sketch, const SketchRequest& req);
 
  private:
-  SearchSpace ws_;
+  // Framing: search states, tau coordinates and arc spheres in one record per node.
+  // The tau coordinates (alpha, phi, theta, z) of a node are kept across plans: valid while
+  // the node's tau_valid == tau_stamp_, and the stamp changes with the targets (count, A, B
+  // or A's yaw, d_S, compared bit for bit) and with the roadmap instance. Start and goal
+  // (the last two entries) are recomputed every plan.
+  FramingSpace fs_;
   SketchSpace sketch_;
-  // tau-space coordinates (alpha, phi, theta, z) of roadmap nodes, kept across plans: entry i
-  // is valid while tau_valid_[i] == tau_stamp_, and the stamp changes with the targets (count,
-  // A, B or A's yaw, d_S, compared bit for bit) and with the roadmap instance. Start and goal
-  // (the last two entries) are recomputed every plan. Half a cache line per node; the stamps
-  // apart, as they are read only the first time a plan touches a node.
-  struct alignas(32) TauEntry {
-    double tau[4];
-  };
   using TauKey = std::array<double, 10>;
-  std::vector<TauEntry> tau_;
-  std::vector<uint32_t> tau_valid_;
   TauKey tau_key_{};
   bool tau_key_set_ = false;
   uint32_t tau_stamp_ = 0;
-  // Framing: the sphere of the arc that gave each node its current cost in this plan (read
-  // only for nodes reached from a portal, so never stale).
-  std::vector<int32_t> via_sphere_;
   std::vector<uint32_t> goal_mark_;
   std::vector<double> goal_link_;
   std::vector<int32_t> goal_link_sphere_;
