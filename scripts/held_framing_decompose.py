@@ -17,7 +17,7 @@ zero roll) splits into
               viewpoint (infeasible requests: nonzero even with the drone in place).
 orientation_residual and framing_best_residual are the orientation solver's mean distance,
 err_position the framing metric's (the same distance over sqrt 2, so 2 is opposite corners):
-the script divides the former by sqrt 2 first. It prints the means, the share of ticks over 0.1 and, for those, which part was the largest.
+the script divides the former by sqrt 2 first. It prints the means, the largest error, the share of ticks over 0.1 and, for those, which part was the largest.
 
     python3 scripts/held_framing_decompose.py SCENARIO.json OUT_DIR [--settle 3]
 """
@@ -65,7 +65,7 @@ def main():
         blame = {"aim": 0, "position": 0, "request": 0}
         for h in miss:
             blame[max(blame, key=lambda p: h[p])] += 1
-        print(f"{name}: {n} held ticks ({safety} safety), {100 * (1 - len(miss) / n):.0f}% within 0.1, mean {mean('err'):.3f} = "
+        print(f"{name}: {n} held ticks ({safety} safety), {100 * (1 - len(miss) / n):.0f}% within 0.1, mean {mean('err'):.3f} (max {max(h['err'] for h in held):.3f}) = "
               f"aim {mean('aim'):.3f} + position {mean('position'):.3f} + request {mean('request'):.3f}; "
               f"drone-viewpoint {mean('dist'):.2f} m; infeasible {100 * sum(h['infeasible'] for h in held) / n:.0f}%; "
               f"misses by largest part: " + ", ".join(f"{p} {c}" for p, c in blame.items()))

@@ -17,6 +17,8 @@ namespace {
 constexpr double kVelocityTimeConstant = 0.3;
 // Step of the finite difference giving the viewpoint's velocity (seconds).
 constexpr double kFeedForwardStep = 0.1;
+// Rates (seconds of horizon per second) at which the anticipation horizon may rise and fall.
+constexpr double kHorizonRise = 1.0, kHorizonFall = 2.0;
 
 }  // namespace
 
@@ -46,6 +48,23 @@ double Director::arrival_time(const Drone& d) const {
   double t = std::min(settings_.anticipation_horizon, (viewpoint(d, 0) - d.state.position).norm() / speed);
   t = std::min(settings_.anticipation_horizon, (viewpoint(d, t) - d.state.position).norm() / speed);
   return t;
+}
+
+void Director::advance_horizon(Drone& d, double dt) const {
+  // The goal is the viewpoint of the targets predicted d.horizon ahead. Recomputing the
+  // horizon at each replan (the old way: arrival time at the plan, minus the time since)
+  // jumped the goal by the targets' velocity times the change, up to 1.6 m for walkers:
+  // the reference jumped at take-ups, replans turned and braked. Here the horizon follows
+  // the arrival estimate at a bounded rate instead: falling at 1 s/s (the drone on its way)
+  // the goal of steady walkers stands still; at most kHorizonRise s/s up and kHorizonFall
+  // down, the goal moves at most (1 + rate) times the targets' speed.
+  if (settings_.anticipation_horizon <= 0) {
+    d.horizon = 0;
+    return;
+  }
+  const double want = arrival_time(d);
+  d.horizon = std::clamp(std::clamp(want, d.horizon - kHorizonFall * dt, d.horizon + kHorizonRise * dt), 0.0,
+                         settings_.anticipation_horizon);
 }
 
 Vec3 Director::viewpoint_velocity(const Drone& d) const {

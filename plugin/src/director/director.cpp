@@ -196,7 +196,7 @@ void Director::request_framing(Id id, const ViewRequest& view) {
   check_view(view);
   d.view = view;
   d.view_goal.reset();
-  d.arrival_time = 0;
+  d.horizon = 0;
   // Two targets at one point now (actors passing through each other) is a moment, not a bad
   // request: the request is taken and held (DC_SAFETY_FRAMING_HELD) until they part.
   const bool held = framed_targets_coincide(d);
@@ -204,7 +204,10 @@ void Director::request_framing(Id id, const ViewRequest& view) {
   if (held && d.mode != Mode::Framing) d.out.viewpoint = d.state.position;
   d.mode = Mode::Framing;
   d.assigned_viewpoint.reset();
-  if (!held) update_framing_goal(d, true);  // feasibility is known at request time
+  if (!held) {
+    d.horizon = arrival_time(d);  // a new shot: its goal may jump, later ones move smoothly
+    update_framing_goal(d, true);  // feasibility is known at request time
+  }
   d.frames_targets = true;
   d.needs_plan = true;
   d.out.replans = 0;
@@ -412,8 +415,9 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
   take_landed_plan(id, d);
   d.out.framing_held = d.mode == Mode::Framing && framed_targets_coincide(d);
   if (d.mode == Mode::Framing && !d.out.framing_held) {
+    advance_horizon(d, dt);
     update_framing_goal(d, false);
-    d.out.viewpoint = viewpoint(d, std::max(0.0, d.arrival_time - d.since_plan));
+    d.out.viewpoint = viewpoint(d, d.horizon);
     d.out.viewpoint_speed = viewpoint_velocity(d).norm();
     const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&
                             d.since_plan >= settings_.min_replan_interval;

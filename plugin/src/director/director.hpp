@@ -70,13 +70,10 @@ struct DirectorSettings {
   // reaches its moving viewpoint later and the framing error rises (docs/trajectory.md).
   bool plan_from_motion = false;
   // Anticipation (anticipation.cpp): a framing goal is planned for the targets predicted from
-  // their velocities over the drone's time to arrive, at most this many seconds ahead; 0 (the
-  // default) plans for where they are. 2 s is the value measured (a drone crosses half the
-  // studio at framing cruise in that time; walkers seldom keep a heading much longer). Off by
-  // default: with it on, in-flight replans turn harder (a replan's speed dipped to 0.56 of the
-  // drone's), an asynchronous plan's take-up jumps the goal 0.25 m, and the default scenario's
-  // tracking error reaches 0.61 m (docs/benchmarks.md, "Held framing").
-  double anticipation_horizon = 0.0;
+  // their velocities over the drone's time to arrive, at most this many seconds ahead; 0
+  // plans for where they are. 2 s: a drone crosses half the studio at framing cruise in that
+  // time, and walkers seldom keep a heading much longer (docs/director.md, "Held framing").
+  double anticipation_horizon = 2.0;
   // A fallback plan (section 6.1's regions are blocking it) drops the director's own regions
   // that come within two drone radii plus this much air of its start or goal (metres): the
   // drone is already inside them or has to end next to them, and half a metre is the
@@ -233,6 +230,7 @@ class Director {
   // anticipation.cpp
   void estimate_target_velocities(double dt);
   double arrival_time(const Drone& d) const;
+  void advance_horizon(Drone& d, double dt) const;
   // Coordination (director_coordination.cpp), in the order coordinate_slaves runs it.
   void coordinate_slaves(const World& w);
   std::optional<roadmap::ConvexRegion> master_frustum_region() const;

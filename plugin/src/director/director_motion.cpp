@@ -64,8 +64,7 @@ PlanJob Director::plan_job(Id id, const Drone& d) const {
 void Director::request_plan(const World& w, Id id, Drone& d, bool slave) {
   if (d.mode == Mode::Framing) {
     // Plan to where the viewpoint will be when the drone gets there (anticipation.cpp).
-    d.arrival_time = arrival_time(d);
-    d.out.viewpoint = viewpoint(d, d.arrival_time);
+    d.out.viewpoint = viewpoint(d, d.horizon);
   }
   PlanJob job = plan_job(id, d);
   job.ticket = ++plan_tickets_;

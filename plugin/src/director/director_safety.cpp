@@ -46,7 +46,7 @@ constexpr double kCoincidentTargets = 0.01;
 bool Director::framed_targets_coincide(const Drone& d) const {
   if (d.view.target_count != 2) return false;
   const Vec3 a = targets_.get(d.view.targets[0]).position, b = targets_.get(d.view.targets[1]).position;
-  const double horizon = std::max(0.0, d.arrival_time - d.since_plan);
+  const double horizon = d.horizon;
   const Vec3 a_then = a + horizon * target_velocity(d.view.targets[0]), b_then = b + horizon * target_velocity(d.view.targets[1]);
   return (a - b).norm() < kCoincidentTargets || (a_then - b_then).norm() < kCoincidentTargets;
 }

@@ -63,12 +63,10 @@ struct ViewRequest {
   double occlusion_weight = 0.5;  // w_o of the tau-space metric
   // How far (DTS units) the viewpoint may move from (phi, theta) for the zero-roll camera to
   // place both targets exactly (framing_goal.hpp). 0.3 is a 15% step of theta's range: an
-  // apex view stays an apex view, an external one external. Opt-in (0: the paper's
-  // viewpoint): with 0.3 and anticipation on the default master holds its shot within 0.1 on
-  // 89% of held ticks instead of 34%, but the motion regresses (replans turn harder, a replan's
-  // take-up jumps the goal, the default scenario's tracking error exceeds the paper's 0.4 m):
-  // docs/benchmarks.md, "Held framing".
-  double view_tolerance = 0.0;
+  // apex view stays an apex view, an external one external. With it (and anticipation) the
+  // default master holds its shot within 0.1 on far more held ticks than at the paper's
+  // viewpoint (0): docs/director.md, "Held framing".
+  double view_tolerance = 0.3;
 };
 
 // AR.Drone 2.0-shaped command: fractions in [-1, 1], plus the gimbal tilt (radians).
@@ -169,9 +167,9 @@ struct Drone {
   // view (framing_goal.cpp).
   bool roll_aware_taken = false;
   int residual_search_frames = 0;  // frames since the last least-residual search
-  // Seconds after the last plan at which the drone was expected at its viewpoint: the goal
-  // was planned for the targets predicted that far ahead (anticipation.cpp).
-  double arrival_time = 0;
+  // Seconds ahead the goal's targets are predicted (anticipation.cpp): the drone's time to
+  // arrive, changed at a bounded rate so the goal never jumps between frames or at a replan.
+  double horizon = 0;
   // The per-frame orientation solves: the camera's at the drone (orient), and the
   // feasibility ones at the roll-aware and at the asked viewpoint (update_framing_goal).
   OrientationMemo camera_memo, goal_memo, asked_memo;

@@ -168,7 +168,7 @@ void Director::update_framing_goal(Drone& d, bool cold) {
   const ViewRequest& v = d.view;
   const auto& model = d.spec.model;
   // The goal is where the targets will be when the drone arrives (anticipation.cpp).
-  const double horizon = std::max(0.0, d.arrival_time - d.since_plan);
+  const double horizon = d.horizon;
   std::optional<std::pair<toric::TwoTargets, double>> tt_alpha;  // two targets: the surface searched
   if (v.target_count == 2) {
     const auto& cam = model.camera;
