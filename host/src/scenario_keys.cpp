@@ -77,7 +77,7 @@ const std::vector<KeySpec>& scenario_keys() {
       {.path = "safety.filter", .type = T::Bool, .doc = "the last-line filter shapes every command", .def = "true"},
 
       {.path = "director", .type = T::Object, .doc = "dc_director_settings for the run (docs/director.md)"},
-      {.path = "director.anticipation_horizon", .type = T::Number, .doc = "s: framing goals are planned for the targets predicted over the drone's time to arrive, at most this far ahead; 0 plans for where they are (run --anticipation overrides)", .def = "2", .lo = 0, .hi = 10},
+      {.path = "director.anticipation_horizon", .type = T::Number, .doc = "s: framing goals are planned for the targets predicted over the drone's time to arrive, at most this far ahead; 0 plans for where they are (run --anticipation overrides)", .def = "0", .lo = 0, .hi = 10},
 
       {.path = "drones", .type = T::ObjectList, .doc = "camera drones", .required = true},
       {.path = "drones[].name", .type = T::String, .doc = "unique name", .def = "drone<index>"},
@@ -104,7 +104,7 @@ const std::vector<KeySpec>& scenario_keys() {
       {.path = "timeline[].framing.theta", .type = T::Number, .doc = "DTS theta", .def = "0.5", .lo = -10, .hi = 10},
       {.path = "timeline[].framing.distance", .type = T::Number, .doc = "m (one target)", .def = "3", .lo = 0, .hi = 1e3, .lo_open = true},
       {.path = "timeline[].framing.occlusion_weight", .type = T::Number, .doc = "w_o of the tau metric", .def = "0.5", .lo = 0, .hi = 1},
-      {.path = "timeline[].framing.view_tolerance", .type = T::Number, .doc = "DTS units the viewpoint may move so the zero-roll camera places both targets (docs/toric.md); 0 keeps the asked view angle", .def = "0.3", .lo = 0, .hi = 2},
+      {.path = "timeline[].framing.view_tolerance", .type = T::Number, .doc = "DTS units the viewpoint may move so the zero-roll camera places both targets (docs/toric.md); 0 keeps the asked view angle", .def = "0", .lo = 0, .hi = 2},
       {.path = "timeline[].sketch", .type = T::Object, .doc = "sketch request"},
       {.path = "timeline[].sketch.points", .type = T::Vec3List, .doc = "sketch polyline, m", .lo = -1e5, .hi = 1e5, .required = true},
       {.path = "timeline[].sketch.speed", .type = T::Number, .doc = "m/s along the sketch", .def = "1", .lo = 0, .hi = 20},

@@ -432,8 +432,8 @@ typedef struct dc_view_request {
   double occlusion_weight; /* w_o in [0,1] of the tau-space planner; default 0.5 */
   /* How far (in DTS units: phi and theta each span [-1,1]) the viewpoint may move from
    * (phi, theta) so that the zero-roll camera places both targets exactly (docs/toric.md,
-   * roll-aware viewpoints). Default 0.3: a 15% step of theta's range (docs/director.md, held
-   * framing); 0 keeps the asked view angle, the paper's viewpoint. */
+   * roll-aware viewpoints). 0 (the default) keeps the asked view angle, the paper's viewpoint;
+   * 0.3 lets it move a 15% step of theta's range (opt-in: docs/benchmarks.md, held framing). */
   double view_tolerance;
 } dc_view_request;
 
@@ -532,7 +532,7 @@ typedef struct dc_director_settings {
   /* s, [0, 10]: framing goals are planned for the targets predicted from their velocities
    * (dc_target_set's, else estimated from their poses) over the drone's time to arrive, at
    * most this far ahead, and the drone follows the moving viewpoint with its velocity as
-   * feed-forward; 0 plans for where the targets are now. Default 2. docs/director.md. */
+   * feed-forward; 0 plans for where the targets are now. docs/director.md. */
   double anticipation_horizon;
 } dc_director_settings;
 

@@ -70,10 +70,13 @@ struct DirectorSettings {
   // reaches its moving viewpoint later and the framing error rises (docs/trajectory.md).
   bool plan_from_motion = false;
   // Anticipation (anticipation.cpp): a framing goal is planned for the targets predicted from
-  // their velocities over the drone's time to arrive, at most this many seconds ahead; 0
-  // plans for where they are. 2 s: a drone crosses half the studio at framing cruise in that
-  // time, and walkers seldom keep a heading much longer (docs/director.md, "Held framing").
-  double anticipation_horizon = 2.0;
+  // their velocities over the drone's time to arrive, at most this many seconds ahead; 0 (the
+  // default) plans for where they are. 2 s is the value measured (a drone crosses half the
+  // studio at framing cruise in that time; walkers seldom keep a heading much longer). Off by
+  // default: with it and view_tolerance 0.3 on, a take-up's reference velocity still jumps
+  // (1.25 m/s), a two-drone flight plans to an invalid goal and a drone 7 s after another's
+  // removal is still 2.7 m from its shot (docs/benchmarks.md, "Held framing").
+  double anticipation_horizon = 0.0;
   // A fallback plan (section 6.1's regions are blocking it) drops the director's own regions
   // that come within two drone radii plus this much air of its start or goal (metres): the
   // drone is already inside them or has to end next to them, and half a metre is the

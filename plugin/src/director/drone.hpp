@@ -63,10 +63,12 @@ struct ViewRequest {
   double occlusion_weight = 0.5;  // w_o of the tau-space metric
   // How far (DTS units) the viewpoint may move from (phi, theta) for the zero-roll camera to
   // place both targets exactly (framing_goal.hpp). 0.3 is a 15% step of theta's range: an
-  // apex view stays an apex view, an external one external. With it (and anticipation) the
-  // default master holds its shot within 0.1 on far more held ticks than at the paper's
-  // viewpoint (0): docs/director.md, "Held framing".
-  double view_tolerance = 0.3;
+  // apex view stays an apex view, an external one external. Opt-in (0: the paper's
+  // viewpoint): with 0.3 and anticipation on the default master holds its shot within 0.1 on
+  // 89% of held ticks instead of 34%, but the motion regresses (replans turn harder, a replan's
+  // take-up jumps the goal, the default scenario's tracking error exceeds the paper's 0.4 m):
+  // docs/benchmarks.md, "Held framing".
+  double view_tolerance = 0.0;
 };
 
 // AR.Drone 2.0-shaped command: fractions in [-1, 1], plus the gimbal tilt (radians).
