@@ -111,8 +111,7 @@ TEST(ScenarioRun, DefaultScenarioFollowsWithinThePapersPrecisionAndIsDeterminist
 // replan whose new curve leaves in the direction the drone is already flying must not brake
 // it: the follower takes up the drone's speed along the curve (it used to start at rest,
 // which cost up to 40% of the speed at each replan).
-TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
-  const Scenario sc = sample_scenario("default.json", "replan_speed");
+void expect_replans_keep_the_speed(const Scenario& sc) {
   Context ctx;
   ScenarioRun run(ctx, sc, true);
   run_to_end(run);
@@ -151,6 +150,26 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) {
     ++checked;
   }
   EXPECT_GE(checked, 3) << "the scenario replans in flight along the way it flies";
+}
+
+TEST(ScenarioRun, AReplanInFlightKeepsTheSpeed) { expect_replans_keep_the_speed(sample_scenario("default.json", "replan_speed")); }
+
+// With anticipation (2 s) and roll-aware viewpoints (view_tolerance 0.3), the opt-in held
+// framing configuration: the goal's horizon used to be re-derived at every replan (arrival time
+// then, minus the time since), so each replan moved the goal by the walkers' speed times the
+// change and the new curve turned: a replan's speed fell from 0.99 to 0.56 m/s. The horizon
+// now follows the arrival estimate at a bounded rate (anticipation.cpp).
+TEST(ScenarioRun, AReplanInFlightKeepsTheSpeedWithAnticipation) {
+  Scenario sc = sample_scenario("default.json", "replan_speed_anticipation");
+  sc.doc["director"]["anticipation_horizon"] = 2.0;
+  int framings = 0;
+  for (auto& e : sc.doc["timeline"])
+    if (e.contains("framing")) {
+      e["framing"]["view_tolerance"] = 0.3;
+      ++framings;
+    }
+  ASSERT_GE(framings, 2);
+  expect_replans_keep_the_speed(sc);
 }
 
 // dc_director_settings.plan_from_motion (host --plan-from-motion): each replan in flight
