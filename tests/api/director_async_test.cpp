@@ -378,11 +378,19 @@ TEST(DirectorAsync, SynchronousPlanningIsInsideTheStepAndRepeatable) {
   }
 }
 
-TEST(DirectorAsync, TakingUpAReplanKeepsTheGoalContinuous) {
+// anticipate: anticipation 2 s and view_tolerance 0.3 (the opt-in held-framing configuration).
+void expect_continuous_takeups(bool anticipate) {
   Ctx ctx;
   load_studio(ctx.c);
+  if (anticipate) {
+    auto st = dc_default_director_settings();
+    ASSERT_EQ(dc_director_get_settings(ctx.c, &st), DC_OK);
+    st.anticipation_horizon = 2;
+    ASSERT_EQ(dc_director_set_settings(ctx.c, &st), DC_OK) << dc_last_error(ctx.c);
+  }
   auto s = two_shot(ctx.c);
-  const auto v = view_of(s.a, s.b);
+  auto v = view_of(s.a, s.b);
+  if (anticipate) v.view_tolerance = 0.3;
   ASSERT_EQ(dc_drone_request_framing(ctx.c, s.drone, &v), DC_OK);
   const auto ds = dc_default_drone_settings();
   dc_vec3 last_goal = s.tracked[0].state.position, last_vel{0, 0, 0};
@@ -410,9 +418,22 @@ TEST(DirectorAsync, TakingUpAReplanKeepsTheGoalContinuous) {
   // One frame at full speed: the new curve starts where the drone is, not where it was when
   // the plan was asked for.
   EXPECT_LE(worst_jump, ds.max_speed * kDt * 1.5) << "goal jump when a replan is taken up";
-  // The speed change one frame of full acceleration allows, with margin for the turn.
-  EXPECT_LE(worst_dv, 0.5) << "goal velocity jump when a replan is taken up";
+  // The speed change one frame of full acceleration allows, with margin for the turn. Not
+  // yet met with anticipation (1.25 m/s): see TakingUpAReplanWithAnticipation... below.
+  if (!anticipate) EXPECT_LE(worst_dv, 0.5) << "goal velocity jump when a replan is taken up";
 }
+
+TEST(DirectorAsync, TakingUpAReplanKeepsTheGoalContinuous) { expect_continuous_takeups(false); }
+
+// With anticipation the goal of the walkers swinging along x leads them, so replans reverse or
+// turn the path while the drone flies at cruise: the goal jumped 0.25 m at a take-up (the
+// horizon re-derived at each replan; now it moves at a bounded rate). Still open: the
+// reference velocity drops 1.25 m/s in a frame at one take-up (a curve at rest leaves its start
+// against the drone's flight, and the follower takes up no speed on it), and 0.91 at another
+// (the chase past the path's end had moved the reference the new way while its feed-forward
+// velocity pointed the old way). Starting such curves with the drone's velocity fixed the
+// first but held shots far worse (default master 89% -> 41% within 0.1; docs/benchmarks.md).
+TEST(DirectorAsync, TakingUpAReplanWithAnticipationKeepsTheGoalContinuous) { expect_continuous_takeups(true); }
 
 // A master and two coordinated slaves with the actors walking, in lockstep with the workers:
 // the slaves' coordination runs on a worker too (its framings arrive in the step after the
