@@ -374,10 +374,11 @@ void ScenarioRun::record(int i, const dc_drone_output& out) {
     if (d.curves.size() > kDrawnPlans && !d.samples.keeps_history()) d.curves.erase(d.curves.begin());
     d.curve = curve;
   }
-  // A dodging drone follows its dodge point, not the curve (Director::follow): its distance to
-  // the curve then is the safety layer's displacement, not a tracking error.
-  if (!d.curve.empty() && out.mode != DC_MODE_IDLE)
-    s.tracking_error = (out.safety_flags & DC_SAFETY_DODGING) ? seg_distance(s.state.position, out.goal, out.goal) : polyline_distance(s.state.position, d.curve);
+  // A dodging drone flies to its dodge point, off the curve on purpose (Director::follow): no
+  // tracking error then (the distance to the curve is the dodge's, up to 0.64 m in the default
+  // scenario with anticipation on; the distance to the dodge point, metres while it flies there).
+  if (!d.curve.empty() && out.mode != DC_MODE_IDLE && !(out.safety_flags & DC_SAFETY_DODGING))
+    s.tracking_error = polyline_distance(s.state.position, d.curve);
   ctx_.check(dc_scene_clearance(ctx_.get(), s.state.position, &s.clearance, nullptr), "dc_scene_clearance");
   if (out.framed_count > 0) {
     // Wanted sizes and view angles are those of the requested viewpoint; screen positions
