@@ -73,9 +73,9 @@ struct DirectorSettings {
   // their velocities over the drone's time to arrive, at most this many seconds ahead; 0 (the
   // default) plans for where they are. 2 s is the value measured (a drone crosses half the
   // studio at framing cruise in that time; walkers seldom keep a heading much longer). Off by
-  // default: with it on, in-flight replans turn harder (a replan's speed dipped to 0.56 of the
-  // drone's), an asynchronous plan's take-up jumps the goal 0.25 m, and the default scenario's
-  // tracking error reaches 0.61 m (docs/benchmarks.md, "Held framing").
+  // default: with it and view_tolerance 0.3 on, a take-up's reference velocity still jumps
+  // (1.25 m/s), a two-drone flight plans to an invalid goal and a drone 7 s after another's
+  // removal is still 2.7 m from its shot (docs/benchmarks.md, "Held framing").
   double anticipation_horizon = 0.0;
   // A fallback plan (section 6.1's regions are blocking it) drops the director's own regions
   // that come within two drone radii plus this much air of its start or goal (metres): the
@@ -233,6 +233,7 @@ class Director {
   // anticipation.cpp
   void estimate_target_velocities(double dt);
   double arrival_time(const Drone& d) const;
+  void advance_horizon(Drone& d, double dt) const;
   // Coordination (director_coordination.cpp), in the order coordinate_slaves runs it.
   void coordinate_slaves(const World& w);
   std::optional<roadmap::ConvexRegion> master_frustum_region() const;

@@ -169,9 +169,9 @@ struct Drone {
   // view (framing_goal.cpp).
   bool roll_aware_taken = false;
   int residual_search_frames = 0;  // frames since the last least-residual search
-  // Seconds after the last plan at which the drone was expected at its viewpoint: the goal
-  // was planned for the targets predicted that far ahead (anticipation.cpp).
-  double arrival_time = 0;
+  // Seconds ahead the goal's targets are predicted (anticipation.cpp): the drone's time to
+  // arrive, changed at a bounded rate so the goal never jumps between frames or at a replan.
+  double horizon = 0;
   // The per-frame orientation solves: the camera's at the drone (orient), and the
   // feasibility ones at the roll-aware and at the asked viewpoint (update_framing_goal).
   OrientationMemo camera_memo, goal_memo, asked_memo;
