@@ -9,6 +9,7 @@
 
 #include "safety/prediction.hpp"
 #include "safety/safety_filter.hpp"
+#include "scene/scene.hpp"
 
 namespace dronecine::safety {
 namespace {
@@ -216,6 +217,124 @@ TEST(FilterClosedLoop, StepsOutOfTheLineOfAHazardFasterThanItCanFlee) {
   EXPECT_GT(d.p.y(), 0.1) << "on the side it already was";
 }
 
+// A drone flying at 2 m/s at an actor standing in its way (stress seed 1 episode 0, whose
+// scenario no longer comes to this since its dodge point is kept clear of the actor): stepping
+// out of the actor's line in time is out of reach, braking is not, so only the braking
+// condition is kept and the filtered command meets it. While the braking condition was dropped
+// whenever a closest approach lay ahead, the drone stepped aside too late: 0.2 m inside.
+TEST(FilterWaysOut, BrakesWhereSteppingAsideComesTooLate) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3::Zero(), Vec3(2, 0, 0), 0, Vec3::Zero()};
+  Hazard now;
+  now.kind = HazardKind::Target;
+  now.index = 1;
+  now.normal = Vec3(-1, 0, 0);
+  now.gap = 1.95;  // room to brake from 2 m/s at 70 % of the tilt, not without a command
+  Hazard ahead = now;
+  ahead.normal = Vec3(0, 1, 0);
+  ahead.gap = -0.3;  // the drone's path runs through it
+  ahead.time = 0.6;
+  const auto kept = conditions(x, m, 1.0 / 30, 0.35, {now, ahead}, s);
+  ASSERT_EQ(kept.size(), 1u) << "one way out is reachable, the other not";
+  EXPECT_NEAR(kept[0].g.normalized().x(), -1.0, 1e-9) << "the braking one";
+  const auto res = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {now, ahead}, s);
+  EXPECT_LE(res.worst_excess, 1e-9) << "braking meets it";
+  EXPECT_LT(command_vector(res.command, 0).x(), -0.3) << "it brakes";
+}
+
+// A prop crossing at a drone that hovers radius + margin from a wall, its sideways way out
+// pointing into the wall (stress seed 1 episode 351): the sideways closest approach cannot be
+// met with the wall's condition, the way over the prop's top can, so the filter climbs and meets
+// every condition it keeps. Without the way over it could only relax the conditions (and
+// chattered in the vertical, 0.145 m inside).
+Hazard wall_at(double gap) {
+  Hazard wall;
+  wall.kind = HazardKind::Static;
+  wall.normal = Vec3::UnitX();
+  wall.gap = gap;
+  return wall;
+}
+Hazard crossing_prop() {
+  Hazard side;
+  side.kind = HazardKind::Obstacle;
+  side.index = 0;
+  side.normal = Vec3(-0.892, 0.452, 0).normalized();  // into the wall
+  side.gap = -0.3;
+  side.velocity = Vec3(-0.84, -1.66, 0);
+  side.time = 1.5;
+  return side;
+}
+Hazard over_of(const Hazard& side, double below_top) {
+  Hazard over = side;
+  over.normal = Vec3::UnitZ();
+  over.gap = -below_top;
+  over.over = true;
+  return over;
+}
+
+TEST(FilterOverTheTop, ClimbsOverAPropWhenTheWayOutSidewaysIsIntoAWall) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3(0.55, 7.44, 1.07), Vec3(0, -0.3, 0), 0, Vec3::Zero()};
+  const Hazard wall = wall_at(0.35 + s.margin), side = crossing_prop(), over = over_of(side, 0.3);
+  const auto res0 = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {wall, side}, s);
+  ASSERT_GT(res0.worst_excess, 0) << "the set-up must leave no way out sideways";
+  const auto res = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {wall, side, over}, s);
+  EXPECT_LE(res.worst_excess, 1e-9) << "the climb meets every condition kept";
+  EXPECT_GT(res.command.vertical_speed, 0.5) << "it climbs over the prop";
+  const auto kept = conditions(x, m, 1.0 / 30, 0.35, {wall, side, over}, s);
+  EXPECT_EQ(kept.size(), 2u) << "the wall and the climb";
+  for (const auto& c : kept) EXPECT_LT(std::abs(c.g.normalized().dot(side.normal)), 0.99) << "the sideways one is replaced";
+}
+
+// The sideways way out ends in a wall the filter does not see yet (the prediction marks it,
+// Hazard::side_blocked): the climb replaces it although the sideways one alone is reachable.
+TEST(FilterOverTheTop, AWayOutBlockedByStaticGeometryGivesWayToTheClimb) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3(0.9, 7.44, 1.07), Vec3::Zero(), 0, Vec3::Zero()};
+  Hazard side = crossing_prop();
+  side.side_blocked = true;
+  const Hazard over = over_of(side, 0.3);
+  const auto res = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {side, over}, s);
+  EXPECT_GT(res.command.vertical_speed, 0.5) << "up, not into the wall";
+  side.side_blocked = false;
+  const auto res2 = filter_command(x, control::Command{}, m, 1.0 / 30, 0.35, {side, over}, s);
+  EXPECT_LT(res2.command.vertical_speed, 0.1) << "not blocked and within reach: sideways, as before";
+  const Hazard out_of_reach = over_of(side, 3.0);  // 3 m to climb in 1.5 s
+  side.side_blocked = true;
+  const auto kept = conditions(x, m, 1.0 / 30, 0.35, {side, out_of_reach}, s);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_GT(std::abs(kept[0].g.normalized().dot(side.normal)), 0.99) << "a climb out of reach replaces nothing";
+}
+
+TEST(FilterOverTheTop, TheWaySidewaysGovernsWhileItIsReachable) {
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  const FilterState x{Vec3(3, 3, 1.07), Vec3::Zero(), 0, Vec3::Zero()};
+  Hazard side;
+  side.kind = HazardKind::Obstacle;
+  side.index = 2;
+  side.normal = Vec3(-1, 0, 0);
+  side.gap = 0.2;
+  side.velocity = Vec3(0, -1.5, 0);
+  side.time = 1.5;
+  Hazard over = side;
+  over.normal = Vec3::UnitZ();
+  over.gap = -0.5;
+  over.over = true;
+  Random r(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const auto wanted = random_command(r);
+    const auto a = filter_command(x, wanted, m, 1.0 / 30, 0.35, {side}, s);
+    const auto b = filter_command(x, wanted, m, 1.0 / 30, 0.35, {side, over}, s);
+    EXPECT_EQ(a.command.roll, b.command.roll) << "trial " << trial;
+    EXPECT_EQ(a.command.pitch, b.command.pitch) << "trial " << trial;
+    EXPECT_EQ(a.command.vertical_speed, b.command.vertical_speed) << "no climb while sideways suffices, trial " << trial;
+  }
+}
+
 // The filter's model of the airframe against the airframe integrated finely: the coasting path
 // (zero command, the measured tilt relaxing) and the velocity a command gives after the
 // response time, from a drone already leaning. A model that ignores the lean or has the tilt
@@ -283,6 +402,35 @@ TEST(Prediction, ClosestApproachIsAcrossTheLineAtTheRightTime) {
   env.drones[0].velocity = Vec3::Zero();
   EXPECT_TRUE(closest_approaches(env, Vec3(0, 0.5, 1.5), Vec3::Zero(), 2.5, INFINITY).empty())
       << "nothing moves: the nearest point now is the closest";
+}
+
+// A thin wall 0.6 m beside a drone, a hazard running along the drone's side of it: the nearest
+// point out of its line with the end clear of the wall lies beyond the wall. The drone flies
+// straight at its escape point, so the way there must be clear too (stress seed 4 episode 162:
+// an escape goal across a wall, 0.064 m inside static geometry): it goes over the hazard instead.
+TEST(Prediction, EscapeNeverLeadsThroughAWall) {
+  // A closed slab x in [1, 1.05], y in [-5, 5], z in [0, 3], faces wound outwards.
+  const double xyz[] = {1, -5, 0, 1.05, -5, 0, 1.05, 5, 0, 1, 5, 0, 1, -5, 3, 1.05, -5, 3, 1.05, 5, 3, 1, 5, 3};
+  const int32_t tri[] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                         1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  scene::SceneSettings ss;
+  ss.floor_z = 0;
+  ss.ceiling_z = 4;
+  ss.bounds_margin = 5;
+  const scene::Scene sc(scene::mesh_from_arrays(xyz, 8, tri, 12, ss.import), ss);
+  Surroundings env;
+  env.scene = &sc;
+  env.drones.push_back({Vec3(0.2, -3, 1.5), Vec3(0, 2.0, 0), 0.3, 7});
+  const Vec3 p(0.4, 0, 1.5);
+  ASSERT_NEAR(sc.static_clearance(p), 0.6, 1e-6);
+  const auto threat = predict_threat(env, p, 2.5, 0.8);
+  ASSERT_TRUE(threat.has_value());
+  const auto q = escape_point(env, p, *threat, 2.5, 0.8, 0.55);
+  ASSERT_TRUE(q.has_value());
+  EXPECT_LT(q->x(), 1.0 - 0.55 + 1e-9) << "on the drone's side of the wall";
+  for (int k = 0; k <= 20; ++k) EXPECT_GE(sc.static_clearance(p + (*q - p) * (k / 20.0)), 0.6 - 0.011) << "the way there, " << k;
+  EXPECT_GE(predicted_gap(env, *q, 2.5), 0.8);
+  EXPECT_GT(q->z(), p.z() + 1.0) << "over the hazard: sideways ends beyond the wall";
 }
 
 TEST(Prediction, EscapeGoesSidewaysOffAMovingObstaclesLineNeverTowardsIt) {

@@ -18,6 +18,9 @@ constexpr double kStill = 0.05;
 constexpr double kEscapeStep = 0.1;
 constexpr double kEscapeReach = 6.0;
 constexpr double kVerticalCost = 2.0;
+// m: how much nearer static geometry than where it starts an escape's straight way may pass
+// (the samples along it are 0.1 m apart; a way along a wall keeps about its distance).
+constexpr double kWayTolerance = 0.01;
 
 // Step of the central differences that give a predicted gap's outward direction (the actor
 // capsule and boxes have no nearest point at hand once moved on).
@@ -110,13 +113,38 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
   }
   // Nearest first, where a metre up counts kVerticalCost metres sideways: the AR.Drone climbs
   // at 1 m/s but accelerates sideways at 2 m/s^2, and a hazard arriving fast is left sideways.
-  std::vector<std::pair<double, Vec3>> candidates;
-  for (double dist = kEscapeStep; dist <= kEscapeReach + 1e-9; dist += kEscapeStep)
-    for (const Vec3& dir : directions) candidates.push_back({dist * (std::abs(dir.z()) > 0.5 ? kVerticalCost : 1.0), dir * dist});
-  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [cost, offset] : candidates) {
-    const Vec3 q = p + offset;
-    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need) return q;
+  struct Candidate {
+    double cost;
+    size_t dir;
+    int steps;  // distance in kEscapeStep
+  };
+  std::vector<Candidate> candidates;
+  const int max_steps = static_cast<int>(std::round(kEscapeReach / kEscapeStep));
+  for (int k = 1; k <= max_steps; ++k)
+    for (size_t i = 0; i < directions.size(); ++i)
+      candidates.push_back({k * kEscapeStep * (std::abs(directions[i].z()) > 0.5 ? kVerticalCost : 1.0), i, k});
+  std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.cost < b.cost; });
+  // The way there must be clear too, not only the end: the drone flies straight at its escape
+  // point, and one beyond a wall or a set piece led it into that (stress seed 4 episode 162:
+  // 0.064 m inside static geometry, escaping from an actor). Along the way the drone may not
+  // come nearer static geometry than static_need, or than it is now where it starts nearer.
+  // Every candidate of a direction lies on one ray from p, so each ray is walked once, lazily
+  // (at most kEscapeReach / kEscapeStep static queries a direction: dc_step stays bounded).
+  const double start_gap = s.scene ? s.scene->static_clearance(p) : std::numeric_limits<double>::infinity();
+  const double way_need = std::min(static_need, start_gap - kWayTolerance);
+  std::vector<int> walked(directions.size(), 0);               // samples 1..walked checked clear
+  std::vector<bool> blocked(directions.size(), false);         // a sample at walked + 1 is not
+  const auto way_free = [&](size_t dir, int steps) {
+    if (!s.scene) return true;
+    while (!blocked[dir] && walked[dir] < steps - 1) {
+      if (s.scene->static_clearance(p + directions[dir] * ((walked[dir] + 1) * kEscapeStep)) < way_need) blocked[dir] = true;
+      else ++walked[dir];
+    }
+    return walked[dir] >= steps - 1;
+  };
+  for (const Candidate& c : candidates) {
+    const Vec3 q = p + directions[c.dir] * (c.steps * kEscapeStep);
+    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need && way_free(c.dir, c.steps)) return q;
   }
   return std::nullopt;
 }
@@ -126,7 +154,7 @@ std::vector<Hazard> closest_approaches(const Surroundings& s, const Vec3& p, con
 }
 
 std::vector<Hazard> closest_approaches(const Surroundings& s, const std::function<Vec3(double)>& drone_at, const Vec3& v,
-                                       double horizon, double reach) {
+                                       double horizon, double reach, double need) {
   std::vector<Hazard> out;
   // The drone's path once for every hazard (it costs a few exponentials a sample).
   std::vector<std::pair<double, Vec3>> path;
@@ -177,6 +205,41 @@ std::vector<Hazard> closest_approaches(const Surroundings& s, const std::functio
     h.velocity = w;
     h.index = index;
     h.time = when;
+    if (kind == HazardKind::Obstacle && need > 0 && best < need) {
+      // The way out sideways ends where the drone is need clear of the prop; against a wall it
+      // ends in the wall (stress seed 1 episode 351: a box crossing at a drone 0.8 m from a
+      // wall, the way out square to its motion pointing into it).
+      h.side_blocked = !statically_free(s, q + h.normal * (need - best), need);
+      // The way over the top: the drone need above the prop's top by the time its footprint,
+      // grown by need, reaches the drone's path (not only at the closest approach, when the
+      // prop is already under it). The top is read from the shape's own distance along the
+      // vertical through its centre, so any shape gives it. Not for actors (no flying over a
+      // person's head) nor drones (the other drone's filter moves too); only where the
+      // ceiling and the scene leave room above.
+      constexpr double kAbove = 10.0;  // m, far above any shape's top
+      const Vec3 c = centre_at(when);
+      const double top = c.z() + kAbove - gap_at(c + Vec3(0, 0, kAbove), when);
+      double arrive = when;
+      for (const auto& [t, at] : path) {
+        if (t > when) break;
+        if (gap_at(Vec3(at.x(), at.y(), centre_at(t).z()), t) < need) {
+          arrive = t;
+          break;
+        }
+      }
+      const Vec3 qa = drone_at(arrive);
+      if (statically_free(s, Vec3(qa.x(), qa.y(), top + need), need)) {
+        Hazard o = h;
+        o.normal = Vec3::UnitZ();
+        o.gap = qa.z() - top;
+        o.time = arrive;
+        o.over = true;
+        o.side_blocked = false;
+        out.push_back(h);
+        out.push_back(o);
+        return;
+      }
+    }
     out.push_back(h);
   });
   return out;
