@@ -4,7 +4,10 @@
 // its radius.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "safety/prediction.hpp"
@@ -122,6 +125,141 @@ TEST_P(FilterProperties, ChangesTheCommandAsLittleAsPossible) {
       if (ok) ASSERT_GE((c - u0).norm(), (u1 - u0).norm() - 1e-6);
     }
   }
+}
+
+// The filter's solver before it cached its row sets' factorisations (session 5): a verbatim
+// copy of its projection and of filter_command's search, kept to check that the faster one
+// decides the same, bit for bit.
+namespace reference {
+constexpr double kFeasibilityTol = 1e-9;
+constexpr size_t kMaxConditions = 10;
+struct Row {
+  Vec3 g;
+  double b;
+};
+bool feasible(const std::vector<Row>& rows, const Vec3& u) {
+  for (const Row& r : rows)
+    if (r.g.dot(u) < r.b - kFeasibilityTol) return false;
+  return true;
+}
+std::optional<Vec3> project(const std::vector<Row>& rows, const Vec3& u0) {
+  if (feasible(rows, u0)) return u0;
+  std::optional<Vec3> best;
+  double best_d = INFINITY;
+  const size_t n = rows.size();
+  const auto consider = [&](const std::vector<size_t>& idx) {
+    const int k = static_cast<int>(idx.size());
+    Eigen::MatrixXd A(k, 3);
+    Eigen::VectorXd b(k);
+    for (int i = 0; i < k; ++i) {
+      A.row(i) = rows[idx[i]].g.transpose();
+      b[i] = rows[idx[i]].b;
+    }
+    const Eigen::MatrixXd AAt = A * A.transpose();
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(AAt);
+    if (lu.rank() < k) return;
+    const Eigen::VectorXd lambda = lu.solve(b - A * u0);
+    const Vec3 u = u0 + A.transpose() * lambda;
+    const double d = (u - u0).squaredNorm();
+    if (d < best_d && feasible(rows, u)) best_d = d, best = u;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    consider({i});
+    for (size_t j = i + 1; j < n; ++j) {
+      consider({i, j});
+      for (size_t l = j + 1; l < n; ++l) consider({i, j, l});
+    }
+  }
+  return best;
+}
+std::vector<Row> limit_rows(double yaw) {
+  const Vec3 r(std::cos(yaw), std::sin(yaw), 0), f(-std::sin(yaw), std::cos(yaw), 0), z = Vec3::UnitZ();
+  return {{r, -1}, {-r, -1}, {f, -1}, {-f, -1}, {z, -1}, {-z, -1}};
+}
+FilterResult filter_command(const FilterState& x, const control::Command& wanted, const control::QuadrotorModel& m,
+                            double period, double radius, const std::vector<Hazard>& hazards, const SafetySettings& s) {
+  FilterResult res;
+  res.command = wanted;
+  const Vec3 u0 = command_vector(wanted, x.yaw);
+  const auto all = conditions(x, m, period, radius, hazards, s);
+  res.conditions = static_cast<int>(all.size());
+  const auto excess = [&](const Vec3& u) {
+    double e = 0;
+    for (const auto& c : all) e = std::max(e, c.b - c.g.dot(u));
+    return e;
+  };
+  res.worst_before = excess(u0);
+  if (all.empty() || res.worst_before <= kFeasibilityTol) return res;
+  std::vector<size_t> order(all.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return all[a].b - all[a].g.dot(u0) > all[b].b - all[b].g.dot(u0);
+  });
+  std::vector<size_t> used(order.begin(), order.begin() + std::min(order.size(), kMaxConditions));
+  const auto bound = [&](const Condition& c, double relax) { return std::min(c.b, std::max(c.b - relax, c.g.dot(u0))); };
+  const auto rows_at = [&](double relax) {
+    std::vector<Row> rows = limit_rows(x.yaw);
+    for (size_t i : used) rows.push_back({all[i].g, bound(all[i], relax)});
+    return rows;
+  };
+  const auto solve = [&]() -> Vec3 {
+    if (auto p = project(rows_at(0), u0)) return *p;
+    double lo = 0, hi = res.worst_before;
+    Vec3 best = u0;
+    for (int it = 0; it < 30 && hi - lo > 1e-4; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (auto p = project(rows_at(mid), u0)) best = *p, hi = mid;
+      else lo = mid;
+    }
+    return best;
+  };
+  Vec3 sol = solve();
+  for (size_t round = 0; round < all.size() && used.size() < all.size(); ++round) {
+    bool added = false;
+    for (size_t i = 0; i < all.size(); ++i)
+      if (std::find(used.begin(), used.end(), i) == used.end() && all[i].g.dot(sol) < bound(all[i], res.worst_before) - kFeasibilityTol) {
+        used.push_back(i);
+        added = true;
+      }
+    if (!added) break;
+    sol = solve();
+  }
+  std::optional<Vec3> u = sol;
+  res.command = with_vector(wanted, *u, x.yaw);
+  res.command.yaw_rate = escape_yaw_rate(all[order[0]].g, x.yaw, m);
+  res.changed = (*u - u0).norm() > 1e-12 || res.command.yaw_rate != wanted.yaw_rate;
+  res.worst_excess = excess(command_vector(res.command, x.yaw));
+  return res;
+}
+}  // namespace reference
+
+TEST_P(FilterProperties, DecidesExactlyAsTheSolverWithoutItsCache) {
+  // Fresh seeds, crowded and close hazards (many relaxed solves, conditions added in rounds).
+  Random r(1000 + GetParam());
+  const control::QuadrotorModel m;
+  const SafetySettings s;
+  int relaxed = 0, changed = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    FilterState x{Vec3(r.uni(-5, 5), r.uni(-5, 5), r.uni(0, 4)), r.unit() * r.uni(0, 3), r.uni(-3, 3),
+                  Vec3(r.uni(-0.2, 0.2), r.uni(-0.2, 0.2), 0)};
+    auto hazards = random_hazards(r, 1 + trial % 16, -0.3, 1.5);
+    for (auto& h : hazards)
+      if (r.uni(0, 1) < 0.3) h.time = r.uni(0.1, 3.0), h.index = static_cast<int32_t>(r.uni(0, 3));
+    const auto wanted = random_command(r);
+    const auto want = reference::filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
+    const auto got = filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
+    ASSERT_EQ(got.command.roll, want.command.roll) << "trial " << trial;
+    ASSERT_EQ(got.command.pitch, want.command.pitch) << "trial " << trial;
+    ASSERT_EQ(got.command.vertical_speed, want.command.vertical_speed) << "trial " << trial;
+    ASSERT_EQ(got.command.yaw_rate, want.command.yaw_rate) << "trial " << trial;
+    ASSERT_EQ(got.changed, want.changed);
+    ASSERT_EQ(got.worst_excess, want.worst_excess);
+    ASSERT_EQ(got.worst_before, want.worst_before);
+    relaxed += want.worst_excess > 1e-7;
+    changed += want.changed;
+  }
+  EXPECT_GT(relaxed, 5) << "the sweep must reach the relaxed solves";
+  EXPECT_GT(changed, 30);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FilterProperties, ::testing::Values(1, 2, 3, 4, 5));

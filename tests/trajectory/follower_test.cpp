@@ -90,6 +90,59 @@ TEST(Follower, ClosestPointTracksAnOffsetDroneWithoutGoingBack) {
   EXPECT_GE(g.closest_u, prev);
 }
 
+// The closest-point search as it was before it moved to curve time: 33 samples in arc length,
+// golden section in arc length, every evaluation an exact ArcLength::point.
+double closest_in_arc_length(const ArcLength& arc, double lo, double window, const Vec3& drone) {
+  const double hi = std::min(arc.length(), lo + window);
+  const auto dist2 = [&](double u) { return (arc.point(u) - drone).squaredNorm(); };
+  const int n = 32;
+  const double h = (hi - lo) / n;
+  if (!(h > 0)) return lo;
+  int best = 0;
+  double best_d = dist2(lo);
+  for (int k = 1; k <= n; ++k)
+    if (const double d = dist2(lo + k * h); d < best_d) best_d = d, best = k;
+  double a = lo + std::max(0, best - 1) * h, b = lo + std::min(n, best + 1) * h;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double c = b - g * (b - a), d = a + g * (b - a), fc = dist2(c), fd = dist2(d);
+  for (int it = 0; it < 40; ++it) {
+    if (fc < fd) b = d, d = c, fd = fc, c = b - g * (b - a), fc = dist2(c);
+    else a = c, c = d, fc = fd, d = a + g * (b - a), fd = dist2(d);
+  }
+  return std::max(lo, 0.5 * (a + b));
+}
+
+// The search runs in curve time (cheaper evaluations): it must find the point the arc-length
+// search found, for drones on, near and far off random curves (seeds not used elsewhere).
+TEST(Follower, ClosestPointInCurveTimeMatchesTheSearchInArcLength) {
+  int compared = 0;
+  double worst = 0;
+  for (unsigned seed : {31u, 47u, 58u}) {
+    const auto c = curve_for(12, seed);
+    FollowSettings s;
+    TimeFreeFollower f(c, s);
+    const ArcLength& arc = f.arc();
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> off(-0.4, 0.4);
+    const double dt = 1.0 / 30;
+    for (int step = 0; step < 3000 && !f.last().finished; ++step) {
+      const double prev = f.last().closest_u;
+      const double u = std::min(arc.length(), prev + 0.03);
+      const Vec3 drone = arc.point(u) + Vec3(off(rng), off(rng), off(rng));
+      const double want = closest_in_arc_length(arc, prev, s.search_window, drone);
+      const auto g = f.step(dt, drone, 1.0, FollowInput::Speed);
+      // Same point, or (where the distance is flat) one as near to the drone.
+      const double du = std::abs(g.closest_u - want);
+      const double dd = (arc.point(g.closest_u) - drone).norm() - (arc.point(want) - drone).norm();
+      EXPECT_TRUE(du < 1e-6 || dd < 1e-9) << "seed " << seed << " step " << step << ": " << g.closest_u << " vs " << want;
+      worst = std::max(worst, du);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 500);
+  RecordProperty("worst_du", std::to_string(worst));
+}
+
 TEST(Follower, SpeedModeReachesTheClampedSpeedAndBrakesForTheEnd) {
   const auto c = curve_for(10, 3);
   FollowSettings s;

@@ -41,16 +41,27 @@ void for_each_moving(const Surroundings& s, F&& f) {
       });
 }
 
-bool statically_free(const Surroundings& s, const Vec3& p, double static_need) {
+// The cheap part of being statically free: inside the bounds and out of every region.
+bool bounds_and_regions_free(const Surroundings& s, const Vec3& p, double static_need) {
   if (!s.scene) return true;
   if (!s.scene->bounds().contains(p, static_need)) return false;
-  if (s.scene->static_clearance(p) < static_need) return false;
   for (const auto& r : s.regions) {
     double best = -std::numeric_limits<double>::infinity();
     for (const auto& pl : r.planes) best = std::max(best, pl.normal.dot(p) - pl.offset);
     if (best < static_need) return false;
   }
   return true;
+}
+
+// predicted_gap(s, p, horizon) >= need, stopping at the first predicted gap below need
+// (the minimum is >= need exactly when every sample is; a NaN sample counts in neither).
+bool predicted_clear(const Surroundings& s, const Vec3& p, double horizon, double need) {
+  bool clear = true;
+  for_each_moving(s, [&](HazardKind, int32_t, const Vec3&, const Vec3&, const auto& gap_at) {
+    for (double t = 0; clear && t <= horizon + 1e-9; t += kPredictionStep)
+      if (gap_at(p, t) < need) clear = false;
+  });
+  return clear;
 }
 
 }  // namespace
@@ -114,9 +125,14 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
   for (double dist = kEscapeStep; dist <= kEscapeReach + 1e-9; dist += kEscapeStep)
     for (const Vec3& dir : directions) candidates.push_back({dist * (std::abs(dir.z()) > 0.5 ? kVerticalCost : 1.0), dir * dist});
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // The same test as statically free and predicted clear of every mover, the FCL distance
+  // query (most of its cost) last: the candidates near a moving hazard fail on its
+  // prediction, and the search stopped asking FCL about them (up to 0.5 ms a step).
   for (const auto& [cost, offset] : candidates) {
     const Vec3 q = p + offset;
-    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need) return q;
+    if (bounds_and_regions_free(s, q, static_need) && predicted_clear(s, q, horizon, need) &&
+        (!s.scene || !(s.scene->static_clearance(q) < static_need)))
+      return q;
   }
   return std::nullopt;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <optional>
 
 namespace dronecine::safety {
@@ -53,36 +54,107 @@ bool feasible(const std::vector<Row>& rows, const Vec3& u) {
 // Exact least-squares projection of u0 onto {u : g_i . u >= b_i} in R^3: the optimum is the
 // projection onto the affine hull of at most 3 active rows, so every such set is tried and the
 // nearest feasible candidate wins. nullopt when the set is empty.
-std::optional<Vec3> project(const std::vector<Row>& rows, const Vec3& u0) {
-  if (feasible(rows, u0)) return u0;
-  std::optional<Vec3> best;
-  double best_d = INFINITY;
-  const size_t n = rows.size();
-  const auto consider = [&](const std::vector<size_t>& idx) {
-    const int k = static_cast<int>(idx.size());
-    Eigen::MatrixXd A(k, 3);
-    Eigen::VectorXd b(k);
-    for (int i = 0; i < k; ++i) {
-      A.row(i) = rows[idx[i]].g.transpose();
-      b[i] = rows[idx[i]].b;
+//
+// One Projector serves every projection of one filter_command call: the same u0 and the same
+// rows (by index) each time, only the bounds b move with the relaxation and rows are appended
+// when the solution breaks a condition left out. The bisection asked for up to 30 projections
+// over C(n, <= 3) row sets (about 700 for 16 rows), each factorising its 3 x 3 system afresh
+// and allocating as it went: the 2.2-2.4 ms steps of a drone near the actors. Here each row
+// set's factorisation is made once, and its candidate is solved again only when its own
+// bounds changed. The arithmetic is the one it was (the same Eigen expressions on the same
+// inputs), and the candidates are tried in the same order with the same test, so the answer
+// is the same bit for bit (tests/safety/safety_filter_test.cpp compares with the old code).
+class Projector {
+ public:
+  explicit Projector(const Vec3& u0) : u0_(u0) {}
+
+  std::optional<Vec3> project(const std::vector<Row>& rows) {
+    if (feasible(rows, u0_)) return u0_;
+    adopt(rows);
+    std::optional<Vec3> best;
+    double best_d = INFINITY;
+    const size_t n = rows.size();
+    const auto consider = [&](size_t i, size_t j, size_t l, int k) {
+      Candidate& c = candidate(i, j, l, k);
+      if (!c.independent) return;
+      const size_t idx[3] = {i, j, l};
+      bool same = c.solved;
+      for (int r = 0; r < k && same; ++r) same = rows[idx[r]].b == c.b[r];
+      if (!same) {
+        Eigen::VectorXd b(k);
+        for (int r = 0; r < k; ++r) b[r] = c.b[r] = rows[idx[r]].b;
+        const Eigen::VectorXd lambda = c.lu.solve(b - c.A * u0_);
+        c.u = u0_ + c.A.transpose() * lambda;
+        c.d = (c.u - u0_).squaredNorm();
+        c.solved = true;
+      }
+      if (c.d < best_d && feasible(rows, c.u)) best_d = c.d, best = c.u;
+    };
+    for (size_t i = 0; i < n; ++i) {
+      consider(i, 0, 0, 1);
+      for (size_t j = i + 1; j < n; ++j) {
+        consider(i, j, 0, 2);
+        for (size_t l = j + 1; l < n; ++l) consider(i, j, l, 3);
+      }
     }
-    const Eigen::MatrixXd AAt = A * A.transpose();
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(AAt);
-    if (lu.rank() < k) return;
-    const Eigen::VectorXd lambda = lu.solve(b - A * u0);
-    const Vec3 u = u0 + A.transpose() * lambda;
-    const double d = (u - u0).squaredNorm();
-    if (d < best_d && feasible(rows, u)) best_d = d, best = u;
+    return best;
+  }
+
+ private:
+  struct Candidate {
+    bool factored = false, independent = false, solved = false;
+    Eigen::MatrixXd A;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu;
+    double b[3] = {0, 0, 0};  // the bounds u was solved for
+    Vec3 u = Vec3::Zero();
+    double d = 0;
   };
-  for (size_t i = 0; i < n; ++i) {
-    consider({i});
-    for (size_t j = i + 1; j < n; ++j) {
-      consider({i, j});
-      for (size_t l = j + 1; l < n; ++l) consider({i, j, l});
+
+  // The row directions seen so far; a call whose rows disagree with them (not the filter's
+  // use) starts afresh, so a cached factorisation always belongs to the rows it is used with.
+  void adopt(const std::vector<Row>& rows) {
+    bool same = rows.size() >= g_.size();
+    for (size_t i = 0; i < g_.size() && same; ++i) same = rows[i].g == g_[i];
+    if (!same) {
+      g_.clear();
+      cache_.clear();
+    }
+    for (size_t i = g_.size(); i < rows.size(); ++i) g_.push_back(rows[i].g);
+    if (rows.size() > stride_) {
+      // Re-key: (i, j, l) -> i * stride^2 + j * stride + l with room for the rows to come.
+      const size_t old = stride_;
+      stride_ = std::max<size_t>(rows.size(), 2 * std::max<size_t>(old, 8));
+      std::vector<std::unique_ptr<Candidate>> next(stride_ * stride_ * stride_);
+      for (size_t key = 0; key < cache_.size(); ++key)
+        if (cache_[key]) {
+          const size_t i = key / (old * old), j = key / old % old, l = key % old;
+          next[(i * stride_ + j) * stride_ + l] = std::move(cache_[key]);
+        }
+      cache_ = std::move(next);
     }
   }
-  return best;
-}
+
+  Candidate& candidate(size_t i, size_t j, size_t l, int k) {
+    auto& slot = cache_[(i * stride_ + j) * stride_ + l];
+    if (!slot) slot = std::make_unique<Candidate>();
+    Candidate& c = *slot;
+    if (!c.factored) {
+      const size_t idx[3] = {i, j, l};
+      c.A.resize(k, 3);
+      for (int r = 0; r < k; ++r) c.A.row(r) = g_[idx[r]].transpose();
+      const Eigen::MatrixXd AAt = c.A * c.A.transpose();
+      c.lu.compute(AAt);
+      c.independent = c.lu.rank() >= k;
+      c.factored = true;
+    }
+    return c;
+  }
+
+  Vec3 u0_;
+  std::vector<Vec3> g_;
+  size_t stride_ = 0;
+  std::vector<std::unique_ptr<Candidate>> cache_;
+};
 
 // The drone's limits in u: body roll and pitch fractions and the vertical fraction in [-1, 1].
 std::vector<Row> limit_rows(double yaw) {
@@ -280,15 +352,16 @@ FilterResult filter_command(const FilterState& x, const control::Command& wanted
     for (size_t i : used) rows.push_back({all[i].g, bound(all[i], relax)});
     return rows;
   };
+  Projector projector(u0);
   const auto solve = [&]() -> Vec3 {
-    if (auto p = project(rows_at(0), u0)) return *p;
+    if (auto p = projector.project(rows_at(0))) return *p;
     // Least uniform relaxation that a command within the limits can meet (bisection: the
     // feasible set grows with the relaxation, and u0 meets it at worst_before).
     double lo = 0, hi = res.worst_before;
     Vec3 best = u0;
     for (int it = 0; it < 30 && hi - lo > 1e-4; ++it) {
       const double mid = 0.5 * (lo + hi);
-      if (auto p = project(rows_at(mid), u0)) best = *p, hi = mid;
+      if (auto p = projector.project(rows_at(mid))) best = *p, hi = mid;
       else lo = mid;
     }
     return best;

@@ -67,6 +67,8 @@ TimeFreeFollower::TimeFreeFollower(std::shared_ptr<const PiecewiseQuintic> curve
   goal_.length = arc_.length();
   goal_.position = arc_.point(0);
   goal_.speed = std::min(s_.initial_speed, s_.max_speed);
+  table_speeds_.reserve(arc_.table_times().size());
+  for (double t : arc_.table_times()) table_speeds_.push_back(curve_->evaluate(t, 1).norm());
   build_profile();
 }
 
@@ -138,23 +140,47 @@ double TimeFreeFollower::allowed_speed(double u) const {
 
 // Closest point within [u_prev, u_prev + window]: coarse samples, then golden section around
 // the best one. Only forward: the drone never gets a goal behind where it already was.
+//
+// The search is the one it always was (the same 33 arc-length samples, the same bracket, 40
+// golden steps), but in curve time: the squared distance has the same minimiser in t as in
+// u (s(t) is monotone), and a curve evaluation costs a twentieth of ArcLength::point (whose
+// Newton inversion integrates the speed by Gauss-Legendre at every step). The coarse samples
+// are placed by the arc-length table's cubic Hermite (as build_profile does, 1e-6 of an
+// interval), the bracket's ends by the exact inversion, and the minimiser's arc length by one
+// integral: 41 us -> a few us per drone and step in dc_step, the answer within 1e-8 m of the
+// search in u (tests/trajectory/follower_test.cpp).
 double TimeFreeFollower::closest(const Vec3& drone) const {
   const double lo = goal_.closest_u, hi = std::min(arc_.length(), lo + s_.search_window);
-  const auto dist2 = [&](double u) { return (arc_.point(u) - drone).squaredNorm(); };
   const double h = (hi - lo) / kSearchSamples;
   if (!(h > 0)) return lo;
-  int best = 0;
-  double best_d = dist2(lo);
-  for (int k = 1; k <= kSearchSamples; ++k)
-    if (const double d = dist2(lo + k * h); d < best_d) best_d = d, best = k;
-  double a = lo + std::max(0, best - 1) * h, b = lo + std::min(kSearchSamples, best + 1) * h;
-  const double g = 0.5 * (std::sqrt(5.0) - 1);
-  double c = b - g * (b - a), d = a + g * (b - a), fc = dist2(c), fd = dist2(d);
-  for (int it = 0; it < kGoldenIterations; ++it) {
-    if (fc < fd) b = d, d = c, fd = fc, c = b - g * (b - a), fc = dist2(c);
-    else a = c, c = d, fc = fd, d = a + g * (b - a), fd = dist2(d);
+  const PiecewiseQuintic& c = *curve_;
+  const auto& tt = arc_.table_times();
+  const auto& ss = arc_.table_lengths();
+  size_t k = 0;
+  {
+    const auto it = std::upper_bound(ss.begin(), ss.end(), lo);
+    k = std::min(static_cast<size_t>(std::max<std::ptrdiff_t>(it - ss.begin() - 1, 0)), ss.size() - 2);
   }
-  return std::max(lo, 0.5 * (a + b));
+  const auto sample = [&](double u) {  // curve time near arc length u (u ascending over the calls)
+    while (k + 2 < tt.size() && ss[k + 1] < u) ++k;
+    const double ds = ss[k + 1] - ss[k], dt = tt[k + 1] - tt[k];
+    if (!(ds > 0)) return tt[k];
+    const double tau = hermite_inverse(dt * table_speeds_[k], ds, dt * table_speeds_[k + 1], std::clamp(u - ss[k], 0.0, ds));
+    return tt[k] + tau * dt;
+  };
+  const auto dist2_t = [&](double t) { return (c.evaluate(t) - drone).squaredNorm(); };
+  int best = 0;
+  double best_d = (arc_.point(lo) - drone).squaredNorm();
+  for (int j = 1; j <= kSearchSamples; ++j)
+    if (const double d = dist2_t(sample(lo + j * h)); d < best_d) best_d = d, best = j;
+  double a = arc_.time_at(lo + std::max(0, best - 1) * h), b = arc_.time_at(lo + std::min(kSearchSamples, best + 1) * h);
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double x = b - g * (b - a), y = a + g * (b - a), fx = dist2_t(x), fy = dist2_t(y);
+  for (int it = 0; it < kGoldenIterations; ++it) {
+    if (fx < fy) b = y, y = x, fy = fx, x = b - g * (b - a), fx = dist2_t(x);
+    else a = x, x = y, fx = fy, y = a + g * (b - a), fy = dist2_t(y);
+  }
+  return std::clamp(arc_.length_at(0.5 * (a + b)), lo, hi);
 }
 
 FollowGoal TimeFreeFollower::step(double dt, const Vec3& drone, double input, FollowInput mode) {

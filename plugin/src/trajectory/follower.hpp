@@ -64,6 +64,7 @@ class TimeFreeFollower {
   FollowSettings s_;
   double profile_step_ = 0;     // m between samples of the speed profile
   std::vector<double> allowed_;  // allowed_speed at k * profile_step_
+  std::vector<double> table_speeds_;  // |dc/dt| at the arc-length table's times (closest())
   FollowGoal goal_;
 };
 
