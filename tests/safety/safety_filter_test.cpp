@@ -127,9 +127,10 @@ TEST_P(FilterProperties, ChangesTheCommandAsLittleAsPossible) {
   }
 }
 
-// The filter's solver before it cached its row sets' factorisations (session 5): a verbatim
-// copy of its projection and of filter_command's search, kept to check that the faster one
-// decides the same, bit for bit.
+// The filter's solver before it cached its row sets' factorisations and skipped the sets it
+// can prove do not matter (sessions 5 and 6): a verbatim copy of its projection (every set of
+// at most 3 rows) and of filter_command's search, kept to check that the faster one decides
+// the same, bit for bit.
 namespace reference {
 constexpr double kFeasibilityTol = 1e-9;
 constexpr size_t kMaxConditions = 10;
@@ -233,18 +234,30 @@ FilterResult filter_command(const FilterState& x, const control::Command& wanted
 }
 }  // namespace reference
 
-TEST_P(FilterProperties, DecidesExactlyAsTheSolverWithoutItsCache) {
-  // Fresh seeds, crowded and close hazards (many relaxed solves, conditions added in rounds).
+TEST_P(FilterProperties, DecidesExactlyAsTheSolverThatTriesEveryRowSet) {
+  // Fresh seeds, crowded and close hazards (many relaxed solves, conditions added in rounds);
+  // every third trial has near-copies of its hazards (nearly parallel rows: ill-conditioned
+  // row sets, which the pruning must always compute).
   Random r(1000 + GetParam());
   const control::QuadrotorModel m;
   const SafetySettings s;
   int relaxed = 0, changed = 0;
+  long projections = 0, certified = 0, enumerated = 0, candidates = 0, every_set = 0;
   for (int trial = 0; trial < 150; ++trial) {
     FilterState x{Vec3(r.uni(-5, 5), r.uni(-5, 5), r.uni(0, 4)), r.unit() * r.uni(0, 3), r.uni(-3, 3),
                   Vec3(r.uni(-0.2, 0.2), r.uni(-0.2, 0.2), 0)};
     auto hazards = random_hazards(r, 1 + trial % 16, -0.3, 1.5);
     for (auto& h : hazards)
       if (r.uni(0, 1) < 0.3) h.time = r.uni(0.1, 3.0), h.index = static_cast<int32_t>(r.uni(0, 3));
+    if (trial % 3 == 2) {
+      const size_t n = hazards.size();
+      for (size_t i = 0; i < n; ++i) {
+        Hazard h = hazards[i];
+        h.normal = (h.normal + r.unit() * r.uni(0, 1e-5)).normalized();
+        h.gap += r.uni(-1e-4, 1e-4);
+        hazards.push_back(h);
+      }
+    }
     const auto wanted = random_command(r);
     const auto want = reference::filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
     const auto got = filter_command(x, wanted, m, 1.0 / 30, 0.35, hazards, s);
@@ -257,9 +270,26 @@ TEST_P(FilterProperties, DecidesExactlyAsTheSolverWithoutItsCache) {
     ASSERT_EQ(got.worst_before, want.worst_before);
     relaxed += want.worst_excess > 1e-7;
     changed += want.changed;
+    projections += got.projections;
+    // What trying every set would have cost these projections (at least: rounds add rows).
+    const long rows = 6 + std::min(got.conditions, 10);
+    every_set += (got.projections - got.certified_infeasible - got.enumerated) * (rows + rows * (rows - 1) / 2 + rows * (rows - 1) * (rows - 2) / 6);
+    certified += got.certified_infeasible;
+    enumerated += got.enumerated;
+    candidates += got.candidates;
   }
   EXPECT_GT(relaxed, 5) << "the sweep must reach the relaxed solves";
   EXPECT_GT(changed, 30);
+  // The equality above must not come from enumerating everything: most projections are
+  // decided by the certificate or a few candidates.
+  EXPECT_GT(certified, projections / 10) << "infeasible projections proved so";
+  EXPECT_LT(enumerated, projections / 10) << "projections that fell back to every row set";
+  EXPECT_LT(candidates, every_set / 4) << "candidates the pruned projections looked at";
+  RecordProperty("projections", std::to_string(projections));
+  RecordProperty("certified_infeasible", std::to_string(certified));
+  RecordProperty("enumerated", std::to_string(enumerated));
+  RecordProperty("candidates", std::to_string(candidates));
+  RecordProperty("every_set", std::to_string(every_set));
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FilterProperties, ::testing::Values(1, 2, 3, 4, 5));

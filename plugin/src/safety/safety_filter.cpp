@@ -3,8 +3,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <cstdint>
 #include <optional>
+#include <unordered_map>
 
 namespace dronecine::safety {
 
@@ -52,37 +53,50 @@ bool feasible(const std::vector<Row>& rows, const Vec3& u) {
 }
 
 // Exact least-squares projection of u0 onto {u : g_i . u >= b_i} in R^3: the optimum is the
-// projection onto the affine hull of at most 3 active rows, so every such set is tried and the
-// nearest feasible candidate wins. nullopt when the set is empty.
+// projection onto the affine hull of at most 3 active rows, so every such set is a candidate
+// and the nearest feasible one wins (the first in the order below among equals). nullopt when
+// no candidate is feasible.
 //
 // One Projector serves every projection of one filter_command call: the same u0 and the same
 // rows (by index) each time, only the bounds b move with the relaxation and rows are appended
-// when the solution breaks a condition left out. The bisection asked for up to 30 projections
-// over C(n, <= 3) row sets (about 700 for 16 rows), each factorising its 3 x 3 system afresh
-// and allocating as it went: the 2.2-2.4 ms steps of a drone near the actors. Here each row
-// set's factorisation is made once, and its candidate is solved again only when its own
-// bounds changed. The arithmetic is the one it was (the same Eigen expressions on the same
-// inputs), and the candidates are tried in the same order with the same test, so the answer
-// is the same bit for bit (tests/safety/safety_filter_test.cpp compares with the old code).
+// when the solution breaks a condition left out. Trying all C(n, <= 3) row sets (about 700
+// for 16 rows) in each of the bisection's up to 30 projections cost a drone near the actors
+// 0.2-1 ms a step. The answer is still that enumeration's, bit for bit (each candidate is
+// computed by the same Eigen expressions on the same inputs and kept by the same test), but
+// most candidates are never computed, on proof that they cannot change it:
+// - a dual active-set solve (Goldfarb-Idnani with the identity Hessian) finds the projection
+//   and its active set. That set's candidate, if feasible, bounds the winner's distance, and
+//   with the solve's multipliers (weak duality) every candidate that passes the test within
+//   that distance lies within a few tolerances of the projection: a well-conditioned set with
+//   a row whose plane passes farther away is skipped (typically all but the active set's);
+// - where the solve finds the rows infeasible, its Farkas certificate (nonnegative weights
+//   y with sum y_i g_i = 0 and sum y_i b_i > 0) is checked with margins for rounding: no u the
+//   limit rows allow, whatever its arithmetic, then meets every row within the tolerance, so
+//   no candidate is feasible.
+// Whatever the solve does not prove (borderline, ill-conditioned) is enumerated as before;
+// the solve only decides how much work is skipped, never the answer
+// (tests/safety/safety_filter_test.cpp compares with the enumeration of every set).
 class Projector {
  public:
-  explicit Projector(const Vec3& u0) : u0_(u0) {}
+  // reach: a bound on |u| for every u that meets the rows' first six (the limit box) within
+  // kFeasibilityTol.
+  Projector(const Vec3& u0, double reach) : u0_(u0), reach_(reach) {}
 
   std::optional<Vec3> project(const std::vector<Row>& rows) {
     if (feasible(rows, u0_)) return u0_;
     adopt(rows);
+    const size_t n = rows.size();
     std::optional<Vec3> best;
     double best_d = INFINITY;
-    const size_t n = rows.size();
-    const auto consider = [&](size_t i, size_t j, size_t l, int k) {
-      Candidate& c = candidate(i, j, l, k);
+    const auto consider = [&](uint64_t key) {
+      Candidate& c = candidate(key);
       if (!c.independent) return;
-      const size_t idx[3] = {i, j, l};
+      const int k = c.k;
       bool same = c.solved;
-      for (int r = 0; r < k && same; ++r) same = rows[idx[r]].b == c.b[r];
+      for (int r = 0; r < k && same; ++r) same = rows[c.idx[r]].b == c.b[r];
       if (!same) {
         Eigen::VectorXd b(k);
-        for (int r = 0; r < k; ++r) b[r] = c.b[r] = rows[idx[r]].b;
+        for (int r = 0; r < k; ++r) b[r] = c.b[r] = rows[c.idx[r]].b;
         const Eigen::VectorXd lambda = c.lu.solve(b - c.A * u0_);
         c.u = u0_ + c.A.transpose() * lambda;
         c.d = (c.u - u0_).squaredNorm();
@@ -90,25 +104,116 @@ class Projector {
       }
       if (c.d < best_d && feasible(rows, c.u)) best_d = c.d, best = c.u;
     };
+    const auto every_set = [&]() {
+      ++stats_.enumerated;
+      for (size_t i = 0; i < n; ++i) {
+        consider(key_of(static_cast<int>(i), -1, -1));
+        for (size_t j = i + 1; j < n; ++j) {
+          consider(key_of(static_cast<int>(i), static_cast<int>(j), -1));
+          for (size_t l = j + 1; l < n; ++l) consider(key_of(static_cast<int>(i), static_cast<int>(j), static_cast<int>(l)));
+        }
+      }
+      return best;
+    };
+    const Dual dual = solve_dual(rows);
+    ++stats_.projections;
+    if (dual.outcome == Dual::Infeasible && certified_infeasible(rows, dual)) {
+      ++stats_.certified_infeasible;
+      return std::nullopt;
+    }
+    double bound = INFINITY;  // the distance of a feasible candidate: the winner's is no larger
+    uint64_t bound_key = 0;
+    if (dual.outcome == Dual::Feasible && dual.k > 0) {
+      int sorted[3] = {dual.active[0], dual.active[1], dual.active[2]};
+      for (int a = 1; a < dual.k; ++a)
+        for (int b = a; b > 0 && sorted[b - 1] > sorted[b]; --b) std::swap(sorted[b - 1], sorted[b]);
+      bound_key = key_of(sorted[0], dual.k > 1 ? sorted[1] : -1, dual.k > 2 ? sorted[2] : -1);
+      consider(bound_key);
+      bound = best_d;
+      best.reset();
+      best_d = INFINITY;
+    }
+    if (!(bound < INFINITY)) {
+      return every_set();
+    }
+    // Which rows a winner can be made of. With the solve's multipliers clamped to y >= 0 and
+    // w = u0 + sum y_a g_a, any u meeting every row within tau_i has (weak duality)
+    //   |u - u0|^2 >= |u - w|^2 + |w - u0|^2 + 2 sum y_a (b_a - tau_a - g_a . w),
+    // so a candidate that passes the test and is no farther than the bound lies within rho of
+    // w, rho^2 = bound - |w - u0|^2 - 2 sum y_a (b_a - tau_a - g_a . w) (about 2 tol sum y:
+    // w is the projection); each of its rows passes within |g| (rho + its rounding) of w.
+    // A well-conditioned set with a row farther from w cannot win; ill-conditioned sets and
+    // rows of tiny |g| (whose computed planes carry b's rounding over |g|) are always kept.
+    const double slack_d = bound * (1 + kBoundSlack) + kBoundFloor;
+    Vec3 w = u0_;
+    double y[3] = {0, 0, 0};
+    for (int a = 0; a < dual.k; ++a) y[a] = std::max(0.0, dual.mult[a]), w += y[a] * rows[dual.active[a]].g;
+    double rho2 = slack_d - (w - u0_).squaredNorm();
+    for (int a = 0; a < dual.k; ++a) {
+      const Row& row = rows[dual.active[a]];
+      const double tau = kFeasibilityTol + kRoundingShare * (std::abs(row.b) + row.g.norm() * (reach_ + w.norm()) + 1);
+      rho2 -= 2 * y[a] * (row.b - tau - row.g.dot(w));
+    }
+    if (!(rho2 > -kBoundFloor)) {  // the bound and the multipliers disagree: trust neither
+      return every_set();
+    }
+    double b_max = 0;
+    for (const Row& row : rows) b_max = std::max(b_max, std::abs(row.b));
+    const double rho = std::sqrt(std::max(0.0, rho2)) + kCandidateError * (1 + b_max);
+    near_.clear();
     for (size_t i = 0; i < n; ++i) {
-      consider(i, 0, 0, 1);
-      for (size_t j = i + 1; j < n; ++j) {
-        consider(i, j, 0, 2);
-        for (size_t l = j + 1; l < n; ++l) consider(i, j, l, 3);
+      const Row& row = rows[i];
+      const double gn = row.g.norm();
+      const double off = std::abs(row.g.dot(w) - row.b) - kRoundingShare * (std::abs(row.b) + gn * w.norm() + 1);
+      if (gn * gn > kTinyRow && off > gn * rho) continue;
+      near_.push_back(static_cast<int>(i));
+    }
+    keys_.assign(ill_.begin(), ill_.end());
+    keys_.push_back(bound_key);
+    for (size_t a = 0; a < near_.size(); ++a) {
+      keys_.push_back(key_of(near_[a], -1, -1));
+      for (size_t b = a + 1; b < near_.size(); ++b) {
+        keys_.push_back(key_of(near_[a], near_[b], -1));
+        for (size_t c = b + 1; c < near_.size(); ++c) keys_.push_back(key_of(near_[a], near_[b], near_[c]));
       }
     }
+    std::sort(keys_.begin(), keys_.end());
+    keys_.erase(std::unique(keys_.begin(), keys_.end()), keys_.end());
+    stats_.candidates += keys_.size();
+    for (uint64_t key : keys_) consider(key);
     return best;
   }
 
+  struct Stats {
+    size_t projections = 0, certified_infeasible = 0, enumerated = 0, candidates = 0;
+  };
+  const Stats& stats() const { return stats_; }
+
  private:
+  // Margins, each far above the rounding it covers. A set with a row of |g|^2 > kTinyRow and
+  // Gram condition number below kConditionLimit has its smallest eigenvalue above 3e-11, so
+  // its computed candidate is within about 1e-10 (|b| + 2) of the exact one (solve error
+  // cond eps |u - u0| plus b's rounding over sqrt(lambda_min)): kCandidateError (1 + max |b|). The bound's distance is inflated by kBoundSlack
+  // of itself plus kBoundFloor (m^2 of u); kRoundingShare is a dot product's rounding per unit
+  // of its terms' size. Sets above the condition limit are always computed.
+  static constexpr double kBoundSlack = 1e-6, kBoundFloor = 1e-7, kConditionLimit = 1e6, kTinyRow = 1e-4;
+  static constexpr double kCandidateError = 1e-8, kRoundingShare = 1e-12;
+
   struct Candidate {
     bool factored = false, independent = false, solved = false;
+    int k = 0;
+    size_t idx[3] = {0, 0, 0};
     Eigen::MatrixXd A;
     Eigen::FullPivLU<Eigen::MatrixXd> lu;
     double b[3] = {0, 0, 0};  // the bounds u was solved for
     Vec3 u = Vec3::Zero();
     double d = 0;
   };
+
+  // The enumeration's order (i, then (i, j), then (i, j, l), i < j < l) as an integer order.
+  static uint64_t key_of(int i, int j, int l) {
+    return (static_cast<uint64_t>(i) << 42) | (static_cast<uint64_t>(j + 1) << 21) | static_cast<uint64_t>(l + 1);
+  }
 
   // The row directions seen so far; a call whose rows disagree with them (not the filter's
   // use) starts afresh, so a cached factorisation always belongs to the rows it is used with.
@@ -118,42 +223,176 @@ class Projector {
     if (!same) {
       g_.clear();
       cache_.clear();
+      ill_.clear();
     }
-    for (size_t i = g_.size(); i < rows.size(); ++i) g_.push_back(rows[i].g);
-    if (rows.size() > stride_) {
-      // Re-key: (i, j, l) -> i * stride^2 + j * stride + l with room for the rows to come.
-      const size_t old = stride_;
-      stride_ = std::max<size_t>(rows.size(), 2 * std::max<size_t>(old, 8));
-      std::vector<std::unique_ptr<Candidate>> next(stride_ * stride_ * stride_);
-      for (size_t key = 0; key < cache_.size(); ++key)
-        if (cache_[key]) {
-          const size_t i = key / (old * old), j = key / old % old, l = key % old;
-          next[(i * stride_ + j) * stride_ + l] = std::move(cache_[key]);
+    const size_t old = g_.size();
+    if (old == rows.size()) return;
+    for (size_t i = old; i < rows.size(); ++i) g_.push_back(rows[i].g);
+    // The ill-conditioned sets among those with a new row. With M = A A^T (the Gram matrix),
+    // cond(M) <= trace(M) trace(M^-1) = trace(M) trace(adj M) / det M, and for at most three
+    // rows trace(adj M) is the sum of the squared cross products (of the rows, 2 x 2 minors).
+    const size_t n = g_.size();
+    const auto ill = [&](double trace, double adj, double det) { return !(det > 0) || trace * adj > kConditionLimit * det; };
+    for (size_t i = 0; i < n; ++i) {
+      const double ii = g_[i].squaredNorm();
+      if (i >= old && ill(ii, 1, ii)) ill_.push_back(key_of(static_cast<int>(i), -1, -1));
+      for (size_t j = i + 1; j < n; ++j) {
+        const Vec3 cij = g_[i].cross(g_[j]);
+        const double jj = g_[j].squaredNorm(), xij = cij.squaredNorm();
+        if (j >= old && ill(ii + jj, ii + jj, xij)) ill_.push_back(key_of(static_cast<int>(i), static_cast<int>(j), -1));
+        for (size_t l = std::max(j + 1, old); l < n; ++l) {
+          const double t = cij.dot(g_[l]);
+          const double adj = xij + g_[i].cross(g_[l]).squaredNorm() + g_[j].cross(g_[l]).squaredNorm();
+          if (ill(ii + jj + g_[l].squaredNorm(), adj, t * t))
+            ill_.push_back(key_of(static_cast<int>(i), static_cast<int>(j), static_cast<int>(l)));
         }
-      cache_ = std::move(next);
+      }
     }
   }
 
-  Candidate& candidate(size_t i, size_t j, size_t l, int k) {
-    auto& slot = cache_[(i * stride_ + j) * stride_ + l];
-    if (!slot) slot = std::make_unique<Candidate>();
-    Candidate& c = *slot;
+  Candidate& candidate(uint64_t key) {
+    Candidate& c = cache_[key];
     if (!c.factored) {
-      const size_t idx[3] = {i, j, l};
-      c.A.resize(k, 3);
-      for (int r = 0; r < k; ++r) c.A.row(r) = g_[idx[r]].transpose();
+      const int i = static_cast<int>(key >> 42), j = static_cast<int>((key >> 21) & 0x1fffff) - 1,
+                l = static_cast<int>(key & 0x1fffff) - 1;
+      c.k = 1 + (j >= 0) + (l >= 0);
+      c.idx[0] = static_cast<size_t>(i);
+      c.idx[1] = static_cast<size_t>(std::max(j, 0));
+      c.idx[2] = static_cast<size_t>(std::max(l, 0));
+      c.A.resize(c.k, 3);
+      for (int r = 0; r < c.k; ++r) c.A.row(r) = g_[c.idx[r]].transpose();
       const Eigen::MatrixXd AAt = c.A * c.A.transpose();
       c.lu.compute(AAt);
-      c.independent = c.lu.rank() >= k;
+      c.independent = c.lu.rank() >= c.k;
       c.factored = true;
     }
     return c;
   }
 
+  // Goldfarb-Idnani's dual method for min |u - u0|^2 / 2 subject to the rows (Hessian I, so
+  // the step directions come from the active normals' Gram matrix, at most 3 x 3). It starts
+  // at u0 and adds the most violated row until none is, dropping rows whose multipliers would
+  // turn negative; a violated row that is a nonpositive combination of the active ones
+  // proves the rows infeasible.
+  struct Dual {
+    enum Outcome { Feasible, Infeasible, Unknown } outcome = Unknown;
+    int k = 0;
+    int active[3] = {-1, -1, -1};
+    double mult[3] = {0, 0, 0};
+    int violated = -1;  // Infeasible: g_violated = sum_j r_j g_active[j], r_j <= 0
+    double r[3] = {0, 0, 0};
+  };
+
+  Dual solve_dual(const std::vector<Row>& rows) const {
+    Dual s;
+    Vec3 x = u0_;
+    const int n = static_cast<int>(rows.size());
+    // Coefficients of v's projection onto the active normals' span (Gram solve) and the rest.
+    const auto split = [&](const Vec3& v, double* coef, Vec3& rest) {
+      rest = v;
+      if (s.k == 0) return true;
+      Eigen::Matrix3d M = Eigen::Matrix3d::Identity();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      for (int a = 0; a < s.k; ++a) {
+        rhs[a] = rows[s.active[a]].g.dot(v);
+        for (int b = 0; b < s.k; ++b) M(a, b) = rows[s.active[a]].g.dot(rows[s.active[b]].g);
+      }
+      const Eigen::Vector3d c = M.ldlt().solve(rhs);
+      if (!c.allFinite()) return false;
+      for (int a = 0; a < s.k; ++a) coef[a] = c[a], rest -= c[a] * rows[s.active[a]].g;
+      return true;
+    };
+    for (int iter = 0; iter < 4 * n + 8; ++iter) {
+      int p = -1;
+      double worst = -kAddTol;
+      for (int i = 0; i < n; ++i) {
+        bool active = false;
+        for (int a = 0; a < s.k; ++a) active |= s.active[a] == i;
+        if (active) continue;
+        const double gn = rows[i].g.norm();
+        if (!(gn > 0)) continue;
+        const double v = (rows[i].g.dot(x) - rows[i].b) / gn;
+        if (v < worst) worst = v, p = i;
+      }
+      if (p < 0) {
+        s.outcome = Dual::Feasible;
+        return s;
+      }
+      const Vec3& gp = rows[p].g;
+      double mp = 0;  // the multiplier of p while it is being added
+      for (int inner = 0; inner < 8; ++inner) {
+        double r[3] = {0, 0, 0};
+        Vec3 z;
+        if (!split(gp, r, z)) return s;
+        double t1 = INFINITY;
+        int drop = -1;
+        for (int a = 0; a < s.k; ++a)
+          if (r[a] > 0 && s.mult[a] / r[a] < t1) t1 = s.mult[a] / r[a], drop = a;
+        const double zz = z.squaredNorm();
+        const double t2 = zz > kSpanTol * gp.squaredNorm() ? (rows[p].b - gp.dot(x)) / z.dot(gp) : INFINITY;
+        if (!(t1 < INFINITY) && !(t2 < INFINITY)) {
+          s.outcome = Dual::Infeasible;
+          s.violated = p;
+          for (int a = 0; a < s.k; ++a) s.r[a] = r[a];
+          return s;
+        }
+        const double t = std::min(t1, t2);
+        if (t2 < INFINITY) x += t * z;
+        for (int a = 0; a < s.k; ++a) s.mult[a] -= t * r[a];
+        mp += t;
+        if (t2 <= t1) {
+          if (s.k == 3) return s;  // cannot happen in exact arithmetic: z = 0 with 3 active rows
+          s.active[s.k] = p;
+          s.mult[s.k] = mp;
+          ++s.k;
+          break;
+        }
+        for (int a = drop; a + 1 < s.k; ++a) s.active[a] = s.active[a + 1], s.mult[a] = s.mult[a + 1];
+        --s.k;
+        s.active[s.k] = -1;
+        if (inner == 7) return s;
+      }
+    }
+    return s;
+  }
+
+  // The certificate's weights: y = 1 on the violated row, -r_j on the active ones. With
+  // R = sum y_i g_i (zero but for rounding) and every u that meets the limit rows within the
+  // tolerance inside |u| <= reach, meeting all rows within it would need
+  // sum y_i b_i - tol sum y_i <= R . u <= |R| reach; the margin covers the feasibility test's
+  // own rounding (a few ulps of |g||u| + |b| per row) many times over.
+  bool certified_infeasible(const std::vector<Row>& rows, const Dual& s) const {
+    double y[4] = {1, 0, 0, 0};
+    int idx[4] = {s.violated, -1, -1, -1};
+    for (int a = 0; a < s.k; ++a) {
+      if (!(s.r[a] <= 0)) return false;
+      y[a + 1] = -s.r[a];
+      idx[a + 1] = s.active[a];
+    }
+    Vec3 R = Vec3::Zero();
+    double yb = 0, ysum = 0, scale = 0;
+    for (int a = 0; a <= s.k; ++a) {
+      const Row& row = rows[idx[a]];
+      R += y[a] * row.g;
+      yb += y[a] * row.b;
+      ysum += y[a];
+      scale += y[a] * (row.g.norm() * reach_ + std::abs(row.b) + 1);
+    }
+    return yb - kFeasibilityTol * ysum - R.norm() * reach_ > 1e-12 * scale;
+  }
+
+  // Rows violated by less than this (per unit of |g|) are left to the enumeration's test.
+  static constexpr double kAddTol = 1e-12;
+  // A violated row whose part outside the active span is below this share is in the span.
+  static constexpr double kSpanTol = 1e-20;
+
   Vec3 u0_;
+  double reach_;
   std::vector<Vec3> g_;
-  size_t stride_ = 0;
-  std::vector<std::unique_ptr<Candidate>> cache_;
+  std::unordered_map<uint64_t, Candidate> cache_;
+  std::vector<uint64_t> ill_, keys_;
+  std::vector<int> near_;
+  Stats stats_;
 };
 
 // The drone's limits in u: body roll and pitch fractions and the vertical fraction in [-1, 1].
@@ -352,7 +591,9 @@ FilterResult filter_command(const FilterState& x, const control::Command& wanted
     for (size_t i : used) rows.push_back({all[i].g, bound(all[i], relax)});
     return rows;
   };
-  Projector projector(u0);
+  // Every u the limit box allows within the tolerance: |roll|, |pitch|, |vertical| <= 1 + tol
+  // in orthonormal body axes.
+  Projector projector(u0, std::sqrt(3.0) * (1 + 1e-6));
   const auto solve = [&]() -> Vec3 {
     if (auto p = projector.project(rows_at(0))) return *p;
     // Least uniform relaxation that a command within the limits can meet (bisection: the
@@ -382,6 +623,11 @@ FilterResult filter_command(const FilterState& x, const control::Command& wanted
   res.command.yaw_rate = escape_yaw_rate(all[order[0]].g, x.yaw, m);
   res.changed = (*u - u0).norm() > 1e-12 || res.command.yaw_rate != wanted.yaw_rate;
   res.worst_excess = excess(command_vector(res.command, x.yaw));
+  const auto& work = projector.stats();
+  res.projections = static_cast<int>(work.projections);
+  res.certified_infeasible = static_cast<int>(work.certified_infeasible);
+  res.enumerated = static_cast<int>(work.enumerated);
+  res.candidates = static_cast<int>(work.candidates);
   return res;
 }
 

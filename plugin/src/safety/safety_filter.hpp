@@ -35,6 +35,10 @@ struct FilterResult {
   double worst_excess = 0;    // m/s: largest closing speed above a condition after filtering (0: all met)
   double worst_before = 0;    // the same for the controller's command
   int conditions = 0;         // hazards that gave a condition
+  // The exact solver's work (diagnostics, tests): projections asked for, of which proved
+  // infeasible by a certificate and enumerated over every row set, and row-set candidates
+  // looked at by the others.
+  int projections = 0, certified_infeasible = 0, enumerated = 0, candidates = 0;
 };
 
 // One condition per hazard: g . u >= b (u the world-frame command: horizontal tilt fractions and
