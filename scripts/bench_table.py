@@ -50,14 +50,18 @@ METRICS = [
     ("Sketch plan, 22k roadmap, p99", "bench_planning", "BM_Sketch/3", "p99_ms", "ms", "<= 10 ms", "-"),
     ("Initial assignment, 4 drones", "bench_coordination", "BM_InitialAssignment/4", "time", "ms", "<= 50 ms", "980 ms"),
     ("Local repair of a frame, 4 drones", "bench_coordination", "BM_RepairMovedFrame/4", "time", "ms", "<= 0.5 ms", "-"),
-    ("dc_step, 4 walking drones, p90", "bench_coordination", "BM_DirectorStep/1", "frame_p90_ms", "ms", "<= 1 ms", "-"),
+    # Issue 14: 4 drones, actors walking, planning on the workers, the loop paced at 30 Hz; the
+    # engine thread's own CPU time per step (its wall time on the shared machine is preemption).
+    ("dc_step, 4 drones, actors walking, async, CPU p50", "bench_coordination", "BM_DirectorStep/1/1/0", "cpu_p50_ms", "ms", "<= 0.3 ms", "-"),
+    ("dc_step, 4 drones, actors walking, async, CPU p99", "bench_coordination", "BM_DirectorStep/1/1/0", "cpu_p99_ms", "ms", "<= 1 ms", "-"),
+    ("dc_step, 4 drones, actors walking, async, CPU max", "bench_coordination", "BM_DirectorStep/1/1/0", "cpu_max_ms", "ms", "<= 2 ms", "-"),
 ]
 
 # Run names may go on past the argument (/manual_time, /iterations:1), hence (/|$).
 FILTERS = {
     "bench_smoothing": "BM_SmoothPortals(Ipopt)?/(40|160)(/|$)",
     "bench_planning": "BM_(Framing/(tau|random_tau)|Sketch)/3(/|$)|BM_RoadmapBuild/[0-3](/|$)",
-    "bench_coordination": "BM_(InitialAssignment|RepairMovedFrame)/4(/|$)|BM_DirectorStep/1(/|$)",
+    "bench_coordination": "BM_(InitialAssignment|RepairMovedFrame)/4(/|$)|BM_DirectorStep/1/1/0(/|$)",
 }
 
 
