@@ -95,9 +95,9 @@ class Projector {
       bool same = c.solved;
       for (int r = 0; r < k && same; ++r) same = rows[c.idx[r]].b == c.b[r];
       if (!same) {
-        Eigen::VectorXd b(k);
+        SmallVector b(k);
         for (int r = 0; r < k; ++r) b[r] = c.b[r] = rows[c.idx[r]].b;
-        const Eigen::VectorXd lambda = c.lu.solve(b - c.A * u0_);
+        const SmallVector lambda = c.lu.solve(b - c.A * u0_);
         c.u = u0_ + c.A.transpose() * lambda;
         c.d = (c.u - u0_).squaredNorm();
         c.solved = true;
@@ -199,12 +199,16 @@ class Projector {
   static constexpr double kBoundSlack = 1e-6, kBoundFloor = 1e-7, kConditionLimit = 1e6, kTinyRow = 1e-4;
   static constexpr double kCandidateError = 1e-8, kRoundingShare = 1e-12;
 
+  // Sizes known at run time (so Eigen takes the code paths of MatrixXd, whose arithmetic the
+  // enumeration was written with) with at most 3 rows kept inline: no heap per candidate.
+  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
   struct Candidate {
     bool factored = false, independent = false, solved = false;
     int k = 0;
     size_t idx[3] = {0, 0, 0};
-    Eigen::MatrixXd A;
-    Eigen::FullPivLU<Eigen::MatrixXd> lu;
+    SmallMatrix A;
+    Eigen::FullPivLU<SmallMatrix> lu;
     double b[3] = {0, 0, 0};  // the bounds u was solved for
     Vec3 u = Vec3::Zero();
     double d = 0;
@@ -261,7 +265,7 @@ class Projector {
       c.idx[2] = static_cast<size_t>(std::max(l, 0));
       c.A.resize(c.k, 3);
       for (int r = 0; r < c.k; ++r) c.A.row(r) = g_[c.idx[r]].transpose();
-      const Eigen::MatrixXd AAt = c.A * c.A.transpose();
+      const SmallMatrix AAt = c.A * c.A.transpose();
       c.lu.compute(AAt);
       c.independent = c.lu.rank() >= c.k;
       c.factored = true;
