@@ -44,16 +44,32 @@ void for_each_moving(const Surroundings& s, F&& f) {
       });
 }
 
-bool statically_free(const Surroundings& s, const Vec3& p, double static_need) {
+// The cheap part of being statically free: inside the bounds and out of every region.
+bool bounds_and_regions_free(const Surroundings& s, const Vec3& p, double static_need) {
   if (!s.scene) return true;
   if (!s.scene->bounds().contains(p, static_need)) return false;
-  if (s.scene->static_clearance(p) < static_need) return false;
   for (const auto& r : s.regions) {
     double best = -std::numeric_limits<double>::infinity();
     for (const auto& pl : r.planes) best = std::max(best, pl.normal.dot(p) - pl.offset);
     if (best < static_need) return false;
   }
   return true;
+}
+
+// Inside the bounds, out of every region and at least static_need from static geometry.
+bool statically_free(const Surroundings& s, const Vec3& p, double static_need) {
+  return bounds_and_regions_free(s, p, static_need) && (!s.scene || !(s.scene->static_clearance(p) < static_need));
+}
+
+// predicted_gap(s, p, horizon) >= need, stopping at the first predicted gap below need
+// (the minimum is >= need exactly when every sample is; a NaN sample counts in neither).
+bool predicted_clear(const Surroundings& s, const Vec3& p, double horizon, double need) {
+  bool clear = true;
+  for_each_moving(s, [&](HazardKind, int32_t, const Vec3&, const Vec3&, const auto& gap_at) {
+    for (double t = 0; clear && t <= horizon + 1e-9; t += kPredictionStep)
+      if (gap_at(p, t) < need) clear = false;
+  });
+  return clear;
 }
 
 }  // namespace
@@ -144,7 +160,11 @@ std::optional<Vec3> escape_point(const Surroundings& s, const Vec3& p, const Thr
   };
   for (const Candidate& c : candidates) {
     const Vec3 q = p + directions[c.dir] * (c.steps * kEscapeStep);
-    if (statically_free(s, q, static_need) && predicted_gap(s, q, horizon) >= need && way_free(c.dir, c.steps)) return q;
+    // FCL's distance query (most of the cost) after the predictions: candidates near a moving
+    // hazard fail on its prediction (the search asked FCL up to 0.5 ms a step before).
+    if (bounds_and_regions_free(s, q, static_need) && predicted_clear(s, q, horizon, need) &&
+        (!s.scene || !(s.scene->static_clearance(q) < static_need)) && way_free(c.dir, c.steps))
+      return q;
   }
   return std::nullopt;
 }
