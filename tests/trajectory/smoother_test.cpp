@@ -130,6 +130,34 @@ TEST_P(SmoothSweep, GivenStartStateIsKeptThroughOptimisationAndRetiming) {
   expect_within_limits(r.curve, s.limits);
 }
 
+// A start state for which re-timing never brought the curve within the limits: the
+// director's replan from a drone flying (0.78, -0.53, 0.09) m/s in default.json, its curve
+// timed at 1.25 m/s^2 (found while measuring issue 17's turn acceleration). The stretched
+// durations grew to infinity and the C4 system refused them with InvalidArgument, which
+// failed dc_step instead of letting the director fall back to the curve at rest. Whatever
+// the smoother answers, it is a curve within the limits or Degenerate.
+TEST(Smooth, GivenStartStateThatRetimingCannotFixIsDegenerate) {
+  const std::vector<Vec3> keys = {{0x1.f0fa782d816bcp+2, 0x1.af3cfba37157p+1, 0x1.12330bb86b51p+1},
+                                  {0x1.e83bf1f733b77p+2, 0x1.913528a0251b7p+1, 0x1.0ca58c944ac96p+1},
+                                  {0x1.50c42eeab12f5p+2, 0x1.0294b0b867f2bp+2, 0x1.d5608934a361cp+0}};
+  std::vector<Portal> portals(3);
+  for (size_t i = 0; i < 3; ++i) portals[i].centre = keys[i];
+  portals[1].normal = Vec3(-0x1.fc1d4d2a9a0a5p-1, 0x1.55daa6c2f01c9p-4, -0x1.71e1add4dce92p-4);
+  portals[1].radius = 0x1.3d5186ca24687p-2;
+  SmoothSettings s;
+  s.limits.max_speed = 1.5;
+  s.limits.max_acceleration = 0x1.402c9bf8840e2p+0;
+  s.start_velocity = Vec3(0x1.8f71056cf43b1p-1, -0x1.0fcfb08a4cd5dp-1, 0x1.5caa278f46f2ap-4);
+  s.start_acceleration = Vec3(-0x1.05dba8ac30cc4p-4, -0x1.5a9d01ea05018p-4, 0);
+  try {
+    const auto r = smooth(keys, portals, s);
+    for (double T : r.curve.segment_durations()) EXPECT_TRUE(std::isfinite(T) && T > 0) << T;
+    expect_within_limits(r.curve, s.limits);
+  } catch (const dronecine::Error& e) {
+    EXPECT_EQ(e.status(), dronecine::Status::Degenerate) << e.what();
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Paths, SmoothSweep,
                          ::testing::Combine(::testing::Values(1, 2, 5, 12, 40), ::testing::Values(3u, 11u, 29u)));
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/error.hpp"
+
 namespace dronecine::trajectory {
 
 namespace {
@@ -62,10 +64,17 @@ std::vector<SegmentPeaks> measure_peaks(const PiecewiseQuintic& curve) {
 RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const DynamicLimits& limits,
                     StartState start) {
   const double original = total(durations);
-  const auto solve = [&] { return C4System(durations, C4System::Energy::Skip, start).interpolate(keys); };
+  // Stretching can run away (below); durations that overflow are the same failure.
+  const auto solve = [&] {
+    for (double T : durations)
+      if (!std::isfinite(T)) fail(Status::Degenerate, "re-timing cannot bring the curve within the limits from this start state");
+    return C4System(durations, C4System::Energy::Skip, start).interpolate(keys);
+  };
   RetimeResult r;
   r.curve = solve();
   auto peaks = measure_peaks(r.curve);
+  const std::vector<double> allocated = durations;
+  const double allocated_worst = ratio(overall(peaks), limits);
   for (int round = 0; round < kLocalRounds; ++round) {
     bool changed = false;
     for (size_t i = 0; i < durations.size(); ++i) {
@@ -74,6 +83,16 @@ RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const 
     }
     if (!changed) break;
     r.retimed = true;
+    r.curve = solve();
+    peaks = measure_peaks(r.curve);
+  }
+  // Stretching one segment of a curve that leaves with a given velocity can raise its peak
+  // instead: the joint's derivatives come from the short neighbour, and the long segment
+  // swings out further the longer it is (a replan in default.json went from 4 times the
+  // limits to 961 times in six rounds, then to infinity). Then all segments are stretched
+  // alike from the allocated times, which scales the swing-out down with the rest.
+  if (ratio(overall(peaks), limits) > allocated_worst) {
+    durations = allocated;
     r.curve = solve();
     peaks = measure_peaks(r.curve);
   }
@@ -86,6 +105,12 @@ RetimeResult retime(const KeyMatrix& keys, std::vector<double> durations, const 
     peaks = measure_peaks(r.curve);
   }
   r.peak = overall(peaks);
+  // At rest one uniform round always suffices (the peaks scale as 1/T and 1/T^2); a given
+  // start velocity does not scale, and a curve still above the limits after the rounds is
+  // one the drone cannot fly from this state.
+  if (start == StartState::Given && ratio(r.peak, limits) > 1)
+    fail(Status::Degenerate, "re-timing cannot bring the curve within the limits from this start state (",
+         ratio(r.peak, limits), " times the limits)");
   r.slowdown = total(durations) / original;
   return r;
 }
