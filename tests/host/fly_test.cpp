@@ -215,16 +215,17 @@ TEST(Fly, DefaultScenarioFliesThroughTheDirectorOnLoopback) {
 }
 
 // dc_director_settings.plan_from_motion: every replan's curve starts with the drone's velocity
-// and acceleration, so the full-tilt braking after replans goes (40 -> 23 of 376: what remains
-// is the first plan's own reversal, which starts at rest, and the turn after the 2.82 s
-// replan, 13 ticks). The drone closes on its viewpoint more slowly (4.87 m left, not 3.43).
+// and acceleration, so less of the full-tilt braking after replans (40 -> 34 of 376). It was 23
+// while re-timing could hand back curves above the limits (or run away to infinite durations,
+// failing dc_step); such a start state now falls back to the curve at rest. The drone closes on
+// its viewpoint more slowly (4.80 m left, not 3.43; docs/hardware.md, "The pitch saturation").
 TEST(Fly, DefaultScenarioFliesFromTheDronesMotion) {
   EmulatedFlight f("default.json", "fly_motion", 7.5);
   dc_director_settings s = dc_default_director_settings();
   ASSERT_EQ(dc_director_get_settings(f.ctx.get(), &s), DC_OK);
   s.plan_from_motion = 1;
   ASSERT_EQ(dc_director_set_settings(f.ctx.get(), &s), DC_OK) << dc_last_error(f.ctx.get());
-  expect_clean_flight(f, 1.0 / 12);
+  expect_clean_flight(f, 1.0 / 10);  // 34 of 376
 }
 
 // The emulator's standalone first-order airframe (`fly --emulate --first-order-airframe`).
