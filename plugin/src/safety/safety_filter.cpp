@@ -565,7 +565,8 @@ std::vector<Condition> conditions(const FilterState& x, const control::Quadrotor
     std::vector<Row> rows = limit_rows(x.yaw);
     for (size_t k = 0; k < out.size(); ++k)
       if ((keep[k] && k != drop) || k == add) rows.push_back({out[k].g, out[k].b});
-    return project(rows, Vec3::Zero()).has_value();
+    // A fresh Projector: each call has its own rows. Its reach is the limit box's, as below.
+    return Projector(Vec3::Zero(), std::sqrt(3.0) * (1 + 1e-6)).project(rows).has_value();
   };
   for (size_t i = 0; i < out.size(); ++i) {
     if (!from[i]->over || !reachable(out[i])) continue;
