@@ -15,6 +15,7 @@
 #include "roadmap/roadmap.hpp"
 #include "scene/scene.hpp"
 #include "toric/drone_toric_space.hpp"
+#include "planning_queries.hpp"
 
 using namespace dronecine;
 using geometry::Vec3;
@@ -35,34 +36,8 @@ struct World {
   std::vector<std::vector<Vec3>> sketches;
 };
 
-bool free(const World& w, const Vec3& p) {
-  return !w.map.spheres_containing(p).empty() && !w.scene->sphere_collides(p, w.map.params().drone_radius);
-}
-
-Vec3 free_point(const World& w, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0, 1);
-  const auto& b = w.scene->bounds();
-  for (;;) {
-    const Vec3 p = b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-    if (free(w, p)) return p;
-  }
-}
-
-// A viewpoint framing both actors, as a framing's Drone Toric Space position: alpha from a
-// wide two-shot (15 deg, ~8 m away) to a close one (50 deg), any side, camera from slightly
-// below the actors to ~25 deg above.
-bool framing_viewpoint(const World& w, const toric::TwoTargets& t, std::mt19937_64& rng, Vec3& out) {
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int tries = 0; tries < 200; ++tries) {
-    toric::DtsCoord c;
-    c.alpha = (15 + 35 * u(rng)) * geometry::kPi / 180;
-    c.theta = -1 + 2 * u(rng);
-    c.phi = -0.1 + 0.4 * u(rng);
-    out = toric::dts_to_world(t, c);
-    if (free(w, out)) return true;
-  }
-  return false;
-}
+using test::framing_viewpoint;
+using test::free_point;
 
 // Two query sets per scene. framing: the paper's framing-mode task, a viewpoint change around
 // two actors standing 2 m apart (start and goal both frame them, as when the director moves

@@ -60,6 +60,14 @@ bool in_view(const dc_vec3& eye, double yaw, double tilt, double fov, double asp
 
 double dist(const dc_vec3& a, const dc_vec3& b) { return std::hypot(a.x - b.x, a.y - b.y, a.z - b.z); }
 
+// --plan-from-motion, planned on the stepping thread so each run is reproducible.
+void plan_synchronously_from_motion(Context& ctx) {
+  PlanningOption o;
+  o.mode = "sync";
+  o.from_motion = true;
+  apply_planning(ctx, o);
+}
+
 }  // namespace
 
 // --planning lockstep: plans on the library's workers (the asynchronous path an engine gets),
@@ -180,10 +188,7 @@ TEST(ScenarioRun, AReplanInFlightKeepsTheSpeedWithAnticipation) {
 TEST(ScenarioRun, ReplansFromTheDronesMotionLeaveAlongItsVelocity) {
   const Scenario sc = sample_scenario("default.json", "from_motion");
   Context ctx;
-  PlanningOption o;
-  o.mode = "sync";
-  o.from_motion = true;
-  apply_planning(ctx, o);
+  plan_synchronously_from_motion(ctx);
   ScenarioRun run(ctx, sc, true);
   run_to_end(run);
   const RunDrone& d = run.drones().front();
@@ -223,10 +228,7 @@ TEST(ScenarioRun, ReplansFromTheDronesMotionLeaveAlongItsVelocity) {
 TEST(ScenarioRun, FourDronesFromTheirMotionRunToTheEnd) {
   const Scenario sc = sample_scenario("four_drones.json", "from_motion4");
   Context ctx;
-  PlanningOption o;
-  o.mode = "sync";
-  o.from_motion = true;
-  apply_planning(ctx, o);
+  plan_synchronously_from_motion(ctx);
   ScenarioRun run(ctx, sc, true);
   ASSERT_NO_THROW(run_to_end(run));
   for (const RunDrone& d : run.drones())

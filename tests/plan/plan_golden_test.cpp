@@ -24,6 +24,7 @@
 #include "sample_scene.hpp"
 #include "scene/scene.hpp"
 #include "toric/drone_toric_space.hpp"
+#include "planning_queries.hpp"
 
 using namespace dronecine;
 using geometry::Vec3;
@@ -65,32 +66,8 @@ uint64_t roadmap_fingerprint(const roadmap::Roadmap& map) {
   return h;
 }
 
-// bench_planning's query generator (tests/bench/bench_planning.cpp), so seed 2024 gives its sets.
-bool free(const World& w, const Vec3& p) {
-  return !w.map.spheres_containing(p).empty() && !w.scene->sphere_collides(p, w.map.params().drone_radius);
-}
-
-Vec3 free_point(const World& w, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0, 1);
-  const auto& b = w.scene->bounds();
-  for (;;) {
-    const Vec3 p = b.min + b.size().cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
-    if (free(w, p)) return p;
-  }
-}
-
-bool framing_viewpoint(const World& w, const toric::TwoTargets& t, std::mt19937_64& rng, Vec3& out) {
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int tries = 0; tries < 200; ++tries) {
-    toric::DtsCoord c;
-    c.alpha = (15 + 35 * u(rng)) * geometry::kPi / 180;
-    c.theta = -1 + 2 * u(rng);
-    c.phi = -0.1 + 0.4 * u(rng);
-    out = toric::dts_to_world(t, c);
-    if (free(w, out)) return true;
-  }
-  return false;
-}
+using test::framing_viewpoint;
+using test::free_point;
 
 // One line per plan: what must not change (status, cost bits, nodes, sketch indices).
 std::string describe(const plan::Path& p) {
