@@ -37,7 +37,6 @@ struct World {
 };
 
 using test::framing_viewpoint;
-using test::free_point;
 
 // Two query sets per scene. framing: the paper's framing-mode task, a viewpoint change around
 // two actors standing 2 m apart (start and goal both frame them, as when the director moves
@@ -47,20 +46,10 @@ using test::free_point;
 void make_queries(World& w) {
   std::mt19937_64 rng(2024);
   for (int i = 0; i < 32; ++i) {
-    plan::FramingRequest r;
-    Vec3 a = free_point(w, rng);
-    a.z() = 1.6;
-    r.target_a = a;
-    r.target_b = a + Vec3(2, 0, 0);
-    r.start = free_point(w, rng);
-    r.goal = free_point(w, rng);
-    w.framing.push_back(r);
-    plan::FramingRequest v = r;
-    const toric::TwoTargets t{v.target_a, v.target_b, v.safety_distance};
-    if (framing_viewpoint(w, t, rng, v.start) && framing_viewpoint(w, t, rng, v.goal)) w.viewpoint.push_back(v);
-    std::vector<Vec3> s;
-    for (int k = 0; k < 4; ++k) s.push_back(free_point(w, rng));
-    w.sketches.push_back(s);
+    test::RandomQuery q = test::random_query(w, rng);
+    w.framing.push_back(q.framing);
+    if (q.viewpoint) w.viewpoint.push_back(*q.viewpoint);
+    w.sketches.push_back(q.sketch);
   }
   for (int i = 0; i < 32 && !w.viewpoint.empty(); ++i) {
     plan::FramingRequest v = w.viewpoint.front();

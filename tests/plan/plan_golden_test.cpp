@@ -66,8 +66,6 @@ uint64_t roadmap_fingerprint(const roadmap::Roadmap& map) {
   return h;
 }
 
-using test::framing_viewpoint;
-using test::free_point;
 
 // One line per plan: what must not change (status, cost bits, nodes, sketch indices).
 std::string describe(const plan::Path& p) {
@@ -93,21 +91,9 @@ std::vector<std::string> plan_all(World& w) {
     std::vector<plan::FramingRequest> framing;
     std::vector<std::vector<Vec3>> sketches;
     for (int i = 0; i < 32; ++i) {
-      plan::FramingRequest r;
-      Vec3 a = free_point(w, rng);
-      a.z() = 1.6;
-      r.target_a = a;
-      r.target_b = a + Vec3(2, 0, 0);
-      r.start = free_point(w, rng);
-      r.goal = free_point(w, rng);
-      framing.push_back(r);
-      // bench_planning draws two viewpoints here; the same draws keep its sketches.
-      plan::FramingRequest v = r;
-      const toric::TwoTargets t{v.target_a, v.target_b, v.safety_distance};
-      if (framing_viewpoint(w, t, rng, v.start)) framing_viewpoint(w, t, rng, v.goal);
-      std::vector<Vec3> s;
-      for (int k = 0; k < 4; ++k) s.push_back(free_point(w, rng));
-      sketches.push_back(s);
+      test::RandomQuery q = test::random_query(w, rng);  // its viewpoints unused here
+      framing.push_back(q.framing);
+      sketches.push_back(q.sketch);
     }
     for (int i = 0; i < 32; ++i) {
       for (const auto metric : {plan::Metric::Tau, plan::Metric::Euclidean}) {

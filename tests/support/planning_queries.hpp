@@ -2,9 +2,12 @@
 // golden test the benchmark's query sets. W is any world with a roadmap `map` and a scene pointer `scene`.
 #pragma once
 
+#include <optional>
 #include <random>
+#include <vector>
 
 #include "geometry/types.hpp"
+#include "plan/planner.hpp"
 #include "toric/drone_toric_space.hpp"
 
 namespace dronecine::test {
@@ -39,6 +42,31 @@ bool framing_viewpoint(const W& w, const toric::TwoTargets& t, std::mt19937_64& 
     if (free_in(w, out)) return true;
   }
   return false;
+}
+
+// One random cross-scene query, drawn in this order: the actors 2 m apart at 1.6 m anywhere,
+// start and goal anywhere (`framing`); the same actors' two viewpoints (`viewpoint`, when both
+// were found); a sketch of four points across the scene.
+struct RandomQuery {
+  plan::FramingRequest framing;
+  std::optional<plan::FramingRequest> viewpoint;
+  std::vector<geometry::Vec3> sketch;
+};
+
+template <class W>
+RandomQuery random_query(const W& w, std::mt19937_64& rng) {
+  RandomQuery q;
+  geometry::Vec3 a = free_point(w, rng);
+  a.z() = 1.6;
+  q.framing.target_a = a;
+  q.framing.target_b = a + geometry::Vec3(2, 0, 0);
+  q.framing.start = free_point(w, rng);
+  q.framing.goal = free_point(w, rng);
+  plan::FramingRequest v = q.framing;
+  const toric::TwoTargets t{v.target_a, v.target_b, v.safety_distance};
+  if (framing_viewpoint(w, t, rng, v.start) && framing_viewpoint(w, t, rng, v.goal)) q.viewpoint = v;
+  for (int k = 0; k < 4; ++k) q.sketch.push_back(free_point(w, rng));
+  return q;
 }
 
 }  // namespace dronecine::test
