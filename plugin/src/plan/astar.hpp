@@ -61,15 +61,21 @@ class OpenList {
   std::vector<Item> heap_;
 };
 
-class SearchSpace {
+// Search states over a vector of Records (each with g, parent and mark = stamp << 1 | closed),
+// a stamp that makes reset O(1) and the open list. SearchSpace is the plain one; a planner may
+// keep more per state in its Record (framing_space.hpp). Records survive reset: what else they
+// cache stays for the planner to validate.
+template <typename Record>
+class StampedStates {
  public:
   void reset(size_t n) {
     if (state_.size() < n) {
-      state_.assign(n, State{});
+      state_.resize(n);
+      for (Record& s : state_) s.mark = 0;
       stamp_ = 0;
     }
     if (++stamp_ >= (1u << 31)) {
-      for (State& s : state_) s.mark = 0;
+      for (Record& s : state_) s.mark = 0;
       stamp_ = 1;
     }
     heap_.clear();
@@ -81,13 +87,13 @@ class SearchSpace {
 
   // True when relax(i, g, ...) would record g: i is new, or open with a higher cost.
   bool improves(size_t i, double g) const {
-    const State& s = state_[i];
+    const Record& s = state_[i];
     return !((s.mark >> 1) == stamp_ && ((s.mark & 1u) || s.g <= g));
   }
   // Records a better cost for i and queues it with priority f.
   bool relax(size_t i, double g, int64_t parent, double f) {
     if (!improves(i, g)) return false;
-    State& s = state_[i];
+    Record& s = state_[i];
     if ((s.mark >> 1) != stamp_) s.mark = stamp_ << 1;
     s.g = g;
     s.parent = static_cast<int32_t>(parent);
@@ -110,19 +116,21 @@ class SearchSpace {
     return -1;
   }
 
- private:
-  // One 16-byte record per state, so a relaxation touches one cache line instead of four
-  // arrays, and four states share a line (a sketch's virtual nodes (n, m..m+W) lie side by
-  // side). State ids fit 31 bits: the sketch planner caps virtual nodes at 64 M.
-  struct State {
-    double g = 0;
-    int32_t parent = -1;
-    uint32_t mark = 0;  // stamp << 1 | closed
-  };
-  std::vector<State> state_;
+ protected:
+  std::vector<Record> state_;
   uint32_t stamp_ = 0;
   OpenList heap_;
 };
+
+// One 16-byte record per state, so a relaxation touches one cache line instead of four
+// arrays, and four states share a line (a sketch's virtual nodes (n, m..m+W) lie side by
+// side). State ids fit 31 bits: the sketch planner caps virtual nodes at 64 M.
+struct SearchRecord {
+  double g = 0;
+  int32_t parent = -1;
+  uint32_t mark = 0;  // stamp << 1 | closed
+};
+using SearchSpace = StampedStates<SearchRecord>;
 
 struct SearchOutcome {
   int64_t goal = -1;  // the goal state reached, -1 if none
