@@ -213,6 +213,14 @@ FilterResult filter_command(const FilterState& x, const control::Command& wanted
       if (auto p = project(rows_at(mid), u0)) best = *p, hi = mid;
       else lo = mid;
     }
+    const double settled = std::min(res.worst_before, hi + std::max(5e-3, 0.02 * hi));
+    std::vector<Row> rows = rows_at(hi);
+    const size_t first = rows.size() - used.size();
+    for (size_t k = 0; k < used.size(); ++k) {
+      Row& r = rows[first + k];
+      if (r.g.dot(best) - r.b < 1e-3) r.b = bound(all[used[k]], settled);
+    }
+    if (auto p = project(rows, u0)) best = *p;
     return best;
   };
   Vec3 sol = solve();
@@ -687,6 +695,92 @@ TEST(ActorStandoff, AMovingActorLeavesLessRoomThanAStandingOneAndAPropDoesNot) {
   EXPECT_GT(running, standing + 0.05) << "a running actor may turn at the drone: less closing speed allowed";
   EXPECT_NEAR(bound_of(HazardKind::Obstacle, 2.5), bound_of(HazardKind::Obstacle, 0), 1e-12)
       << "a prop moves on its predicted line: its speed across the drone's path costs no room";
+}
+
+}  // namespace
+}  // namespace dronecine::safety
+
+namespace dronecine::safety {
+namespace {
+
+// The held flight against the airframe integrated finely with the same command held: from a
+// drone already moving and leaning, 1 s of any command lands where the airframe does.
+TEST(HeldFlight, MatchesTheLaggedAirframeWithTheCommandHeld) {
+  Random r(17);
+  const control::QuadrotorModel m;
+  for (int trial = 0; trial < 20; ++trial) {
+    ModelDrone d;
+    d.v = Vec3(r.uni(-2, 2), r.uni(-2, 2), r.uni(-0.5, 0.5));
+    d.tilt = Vec3(r.uni(-m.max_tilt, m.max_tilt), r.uni(-m.max_tilt, m.max_tilt), 0);
+    const FilterState x{d.p, d.v, 0, d.tilt};
+    control::Command c = random_command(r);
+    c.yaw_rate = 0;
+    const Vec3 u = command_vector(c, 0);
+    for (int k = 0; k < 30; ++k) d.advance(c, 1.0 / 30);
+    // The design model is linear in the tilt, the airframe accelerates with its tangent: 1.5%
+    // more at full tilt, about 1.5 cm of the metre a second of full tilt moves it.
+    EXPECT_LT((held_flight(x, m, u, 1.0) - d.p).norm(), 0.005 + 0.02 * (d.p - coasting(x, m, 1.0)).norm()) << "trial " << trial;
+  }
+  const FilterState x{Vec3(1, 2, 3), Vec3(0.5, -0.5, 0.2), 0, Vec3(0.1, 0, 0)};
+  EXPECT_LT((held_flight(x, m, Vec3::Zero(), 0.7) - coasting(x, m, 0.7)).norm(), 1e-12) << "coasting is the zero command held";
+}
+
+// Between two walking actors, the nearer running at the drone at 2.6 m/s (stress seed 6
+// episode 417, rotated to yaw 0): stepping out of the runner's line leads towards the other
+// actor, braking against that one keeps it in the line, and the least relaxation of the two
+// conditions leaned at half tilt between them and was caught (0.30 m inside). The held escape
+// flies the constant command whose predicted flight keeps clear of both.
+struct TwoActors {
+  Surroundings env;
+  ModelDrone d;
+  TwoActors() {
+    env.target_radius = 0.3;
+    env.targets.push_back({Vec3(7.64, 7.92, 1.6), Vec3(-0.38, -1.19, 0), 0, 0});
+    env.targets.push_back({Vec3(6.23, 7.96, 1.6), Vec3(-0.50, -2.51, 0), 0, 1});
+    d.p = Vec3(5.86, 5.45, 1.35);
+  }
+  // The smallest gap to either actor over 2 s of closed loop, with or without the held escape.
+  double fly(bool escape) {
+    const SafetySettings s;
+    const double radius = 0.35, dt = 1.0 / 30;
+    std::optional<Vec3> held;
+    double min_gap = INFINITY;
+    int escaping = 0;
+    for (int i = 0; i < 60; ++i) {
+      const FilterState x{d.p, d.v, 0, d.tilt};
+      auto hazards = hazards_at(env, d.p, d.p, INFINITY, s);
+      const auto drone_at = [&](double t) { return coasting(x, d.m, t); };
+      for (const Hazard& h : closest_approaches(env, drone_at, d.v, s.horizon, INFINITY, radius + s.margin)) hazards.push_back(h);
+      auto res = filter_command(x, control::Command{}, d.m, dt, radius, hazards, s);
+      if (escape && (res.changed || held)) {
+        held = held_escape(env, x, d.m, command_vector(res.command, 0), res.worst_excess <= 1e-3, held, radius + s.margin, s.horizon);
+        if (held) res.command = with_vector(res.command, *held, 0), ++escaping;
+      }
+      d.advance(res.command, dt);
+      for (auto& t : env.targets) t.position += t.velocity * dt;
+      for (const auto& t : env.targets) min_gap = std::min(min_gap, actor_gap(t.position, 0, env.target_radius, d.p));
+    }
+    if (escape) EXPECT_GT(escaping, 0) << "the held escape was flown";
+    return min_gap;
+  }
+};
+
+TEST(HeldEscape, LeavesBetweenTwoActorsWhereTheRelaxedFilterIsCaught) {
+  const double radius = 0.35;
+  EXPECT_LT(TwoActors().fly(false), radius) << "the case needs the fallback: the filter alone is caught";
+  EXPECT_GE(TwoActors().fly(true), radius) << "the held escape keeps the drone outside its radius";
+}
+
+// A drone the filter leaves alone (nothing near) never flies a held escape, and one whose
+// filtered command already keeps clear over the horizon keeps it.
+TEST(HeldEscape, LeavesACommandThatKeepsClearAlone) {
+  Surroundings env;
+  env.targets.push_back({Vec3(0, 6, 1.6), Vec3(0, -0.5, 0), 0, 0});
+  const control::QuadrotorModel m;
+  const FilterState x{Vec3(0, 0, 1.5), Vec3::Zero(), 0, Vec3::Zero()};
+  EXPECT_FALSE(held_escape(env, x, m, Vec3::Zero(), true, std::nullopt, 0.55, 2.5).has_value());
+  EXPECT_FALSE(held_escape(env, x, m, Vec3::Zero(), true, Vec3(1, 0, 0), 0.55, 2.5).has_value())
+      << "a previous escape ends once the filter's command is safe";
 }
 
 }  // namespace

@@ -20,6 +20,11 @@
 #include "safety/safety_settings.hpp"
 #include "scene/scene.hpp"
 
+namespace dronecine::safety {
+struct FilterState;
+struct FilterResult;
+}  // namespace dronecine::safety
+
 namespace dronecine::director {
 
 struct Target {
@@ -256,6 +261,7 @@ class Director {
   safety::Surroundings surroundings_of(const World& w, const Drone& self) const;
   void guard(const safety::Surroundings& env, Drone& d);
   void filter_command(const safety::Surroundings& env, Drone& d, double dt);
+  void held_escape(const safety::Surroundings& env, Drone& d, const safety::FilterState& x, safety::FilterResult& res);
 
   common::SlotMap<Drone> drones_{"drone"};
   common::SlotMap<Target> targets_{"target"};

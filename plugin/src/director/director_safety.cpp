@@ -23,6 +23,8 @@ constexpr double kLookahead = 0.5;
 // An obstacle whose velocity changed by more than this (m/s) since the plan moved its sweep
 // by more than the margin over the horizon (0.1 m/s x 2.5 s = 0.25 m): plan again.
 constexpr double kPredictionChange = 0.1;
+// The filter's conditions count as met (held_escape) below this excess (m/s or m, their units).
+constexpr double kEscapeExcess = 1e-3;
 
 std::vector<Vec3> obstacle_velocities(const safety::Surroundings& env) {
   std::vector<Vec3> v;
@@ -151,12 +153,26 @@ void Director::filter_command(const safety::Surroundings& env, Drone& d, double 
   wanted.vertical_speed = d.out.command.vertical_speed;
   wanted.yaw_rate = d.out.command.yaw_rate;
   wanted.gimbal_tilt = d.out.command.tilt;
-  const auto res = safety::filter_command(x, wanted, model, dt, d.spec.radius, hazards, safety_);
+  auto res = safety::filter_command(x, wanted, model, dt, d.spec.radius, hazards, safety_);
+  held_escape(env, d, x, res);
   d.out.filtered = res.changed;
   d.out.command.roll = res.command.roll;
   d.out.command.pitch = res.command.pitch;
   d.out.command.vertical_speed = res.command.vertical_speed;
   d.out.command.yaw_rate = res.command.yaw_rate;
+}
+
+void Director::held_escape(const safety::Surroundings& env, Drone& d, const safety::FilterState& x, safety::FilterResult& res) {
+  // Only while the filter binds (or an escape is under way): a command it left alone met every
+  // condition with room.
+  if (!res.changed && !d.held_escape) return;
+  const auto& model = d.controller->settings().model;
+  d.held_escape = safety::held_escape(env, x, model, safety::command_vector(res.command, x.yaw), res.worst_excess <= kEscapeExcess,
+                                      d.held_escape, d.spec.radius + safety_.margin, safety_.horizon);
+  if (!d.held_escape) return;
+  res.command = safety::with_vector(res.command, *d.held_escape, x.yaw);
+  res.command.yaw_rate = 0;  // the heading was chosen in the body's present tilt box
+  res.changed = true;
 }
 
 }  // namespace dronecine::director

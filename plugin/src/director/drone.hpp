@@ -159,6 +159,9 @@ struct Drone {
   // Safety: while set, the drone flies here instead of its goal (a predicted hazard there, or
   // it is escaping from inside radius + margin).
   std::optional<Vec3> dodge;
+  // The filter's held escape (a constant command at the limits) while it keeps more clearance
+  // than any command meeting the filter's conditions can (director_safety.cpp).
+  std::optional<Vec3> held_escape;
   // Obstacle velocities the current plan's sweeps were made from: when they change, so does
   // where the planner must keep out of, and the drone plans again.
   std::vector<Vec3> predicted_with;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "scene/clearance_cache.hpp"
 #include "scene/scene.hpp"
 
 namespace dronecine::safety {
@@ -18,6 +19,16 @@ constexpr double kStill = 0.05;
 constexpr double kEscapeStep = 0.1;
 constexpr double kEscapeReach = 6.0;
 constexpr double kVerticalCost = 2.0;
+// Headings of the held escapes (held_escape): 22.5 degrees apart, the stress check's 32
+// directions halved (a heading between two is within 11 degrees of one).
+constexpr int kHeldHeadings = 16;
+// A held escape is flown while it keeps kHeldGain more margin (m) than the filter's command,
+// and the previous step's is kept while within kHeldStick of the best (so two headings of equal
+// promise do not alternate); static geometry counts over its first kHeldStaticTime s (beyond it
+// the filter brakes as usual).
+constexpr double kHeldGain = 0.02;
+constexpr double kHeldStick = 0.05;
+constexpr double kHeldStaticTime = 1.0;
 // m: how much nearer static geometry than where it starts an escape's straight way may pass
 // (the samples along it are 0.1 m apart; a way along a wall keeps about its distance).
 constexpr double kWayTolerance = 0.01;
@@ -263,6 +274,78 @@ std::vector<Hazard> closest_approaches(const Surroundings& s, const std::functio
     out.push_back(h);
   });
   return out;
+}
+
+double flight_margin(const Surroundings& s, const std::function<Vec3(double)>& drone_at, double horizon, double need,
+                     double static_until, bool with_static) {
+  double worst = std::numeric_limits<double>::infinity();
+  const auto take = [&worst](double g) { worst = std::isnan(g) ? -std::numeric_limits<double>::infinity() : std::min(worst, g); };
+  std::vector<std::pair<double, Vec3>> path;
+  for (double t = kPredictionStep; t <= horizon + 1e-9; t += kPredictionStep) path.push_back({t, drone_at(t)});
+  for_each_moving(s, [&](HazardKind, int32_t, const Vec3&, const Vec3&, const auto& gap_at) {
+    for (const auto& [t, q] : path) take(gap_at(q, t));
+  });
+  // What stands still (bounds, regions, static geometry) only over static_until: a flight held
+  // at the limits for the whole horizon runs into a wall the drone would brake before.
+  for (const auto& [t, q] : path) {
+    if (t > static_until + 1e-9) break;
+    if (s.scene) {
+      const auto& b = s.scene->bounds();
+      for (int a = 0; a < 3; ++a) take(std::min(q[a] - b.min[a], b.max[a] - q[a]));
+    }
+    for (const auto& r : s.regions) {
+      double out = -std::numeric_limits<double>::infinity();
+      for (const auto& pl : r.planes) out = std::max(out, pl.normal.dot(q) - pl.offset);
+      take(out);
+    }
+  }
+  if (s.scene && with_static && worst > -std::numeric_limits<double>::infinity()) {
+    // Every kStaticEvery-th sample: 0.25 s is 25 cm at 1 m/s, the clearance changes by no more.
+    constexpr size_t kStaticEvery = 5;
+    for (size_t i = kStaticEvery - 1; i < path.size() && path[i].first <= static_until + 1e-9; i += kStaticEvery)
+      take(s.static_cache ? s.static_cache->static_clearance(*s.scene, path[i].second) : s.scene->static_clearance(path[i].second));
+  }
+  return worst - need;
+}
+
+std::optional<Vec3> held_escape(const Surroundings& s, const FilterState& x, const control::QuadrotorModel& m,
+                                const Vec3& filtered, bool filter_met, const std::optional<Vec3>& previous, double need,
+                                double horizon) {
+  const auto margin = [&](const Vec3& u, bool with_static) {
+    return flight_margin(s, [&](double t) { return held_flight(x, m, u, t); }, horizon, need, kHeldStaticTime, with_static);
+  };
+  const double kept = margin(filtered, true);
+  if (filter_met && kept >= 0) return std::nullopt;
+  // The candidates at the limits of the body's tilt box (at its present yaw: the escape holds it).
+  const Vec3 r(std::cos(x.yaw), std::sin(x.yaw), 0), f(-std::sin(x.yaw), std::cos(x.yaw), 0);
+  std::vector<Vec3> candidates;
+  for (int k = 0; k <= kHeldHeadings; ++k) {
+    Vec3 h = Vec3::Zero();
+    if (k < kHeldHeadings) {
+      const double a = 2 * geometry::kPi * k / kHeldHeadings;
+      const Vec3 dir(std::cos(a), std::sin(a), 0);
+      h = dir / std::max(std::abs(dir.dot(r)), std::abs(dir.dot(f)));
+    }
+    for (double z : {1.0, 0.0, -1.0}) candidates.push_back(Vec3(h.x(), h.y(), z));
+  }
+  // The moving hazards, bounds and regions first (cheap), then static geometry in the order of
+  // that margin, stopping once no candidate left can beat the best (static only lowers it).
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t i = 0; i < candidates.size(); ++i) order.push_back({margin(candidates[i], false), i});
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  double best = -std::numeric_limits<double>::infinity();
+  Vec3 u = Vec3::Zero();
+  for (const auto& [upper, i] : order) {
+    if (!(upper > best)) break;
+    const double got = margin(candidates[i], true);
+    if (got > best) best = got, u = candidates[i];
+  }
+  if (previous) {
+    const double before = margin(*previous, true);
+    if (before >= best - kHeldStick) best = before, u = *previous;
+  }
+  if (!(best > kept + kHeldGain)) return std::nullopt;
+  return u;
 }
 
 std::vector<roadmap::ConvexRegion> swept_regions(const Surroundings& s, double horizon, double grow) {

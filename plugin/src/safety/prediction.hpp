@@ -3,10 +3,12 @@
 // safety horizon, and where a drone goes to get out of the way: sideways off a moving hazard's
 // line, or up the clearance gradient of a still one (never towards the hazard).
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
 #include "safety/hazards.hpp"
+#include "safety/safety_filter.hpp"
 
 namespace dronecine::safety {
 
@@ -43,6 +45,28 @@ std::vector<Hazard> closest_approaches(const Surroundings& s, const Vec3& p, con
 // that ends against static geometry is marked (Hazard::side_blocked).
 std::vector<Hazard> closest_approaches(const Surroundings& s, const std::function<Vec3(double)>& drone_at, const Vec3& v,
                                        double horizon, double reach, double need = 0);
+
+// The margin a flight keeps: the smallest predicted gap, less `need`, to every moving hazard
+// (constant-velocity predictions) over (0, horizon], and to the bounds, the caller's regions
+// and (with_static: FCL's distance, the costly part) static geometry over (0, static_until].
+// -inf when a gap is NaN.
+double flight_margin(const Surroundings& s, const std::function<Vec3(double)>& drone_at, double horizon, double need,
+                     double static_until, bool with_static = true);
+
+// The fallback of the last-line filter (docs/safety.md, "Held escapes"). Its conditions are
+// linear, each about one moment of one hazard; where no command meets them all, their least
+// relaxation can split the difference between two ways out and take neither. The held flights
+// (safety::held_flight) of constant commands at the limits (full tilt towards one of 16 world
+// headings or none, each climbing, level or descending) are then compared by the margin they
+// keep (flight_margin, static geometry over their first second), and the best is flown while
+// it keeps clearly more than the filter's own command would held.
+//   filtered: the filter's command (world-frame u); filter_met: it meets every condition;
+//   previous: the escape flown last step (kept while nearly as good, so two headings of equal
+//   promise do not alternate); need: radius + margin.
+// Returns the command to fly instead, or nullopt to fly the filter's.
+std::optional<Vec3> held_escape(const Surroundings& s, const FilterState& x, const control::QuadrotorModel& m,
+                                const Vec3& filtered, bool filter_met, const std::optional<Vec3>& previous, double need,
+                                double horizon);
 
 // Convex regions (oriented boxes) swept by each moving obstacle over the horizon, grown by
 // `grow` metres: the planner keeps paths out of where obstacles will be, not only where they are.

@@ -28,6 +28,12 @@ constexpr double kEscapeDelay = 1.0;
 // s: while the filter binds, it turns the body to put the binding direction on the tilt box's
 // diagonal (sqrt 2 times the tilt along an edge) at the rate that would get there in this time.
 constexpr double kYawAlignTime = 0.3;
+// Where no command meets every condition, the least relaxation found is widened by this much
+// (absolute, in the conditions' units, and as a share of it) before projecting: 5 mm or 2%,
+// far below the margin, far above the 1e-4 the bisection stops at.
+constexpr double kRelaxSlack = 5e-3, kRelaxShare = 0.02;
+// A row within this of its bound at the least relaxation is one the sliver is made of.
+constexpr double kTightRow = 1e-3;
 
 // An actor can turn at the drone at any moment (every waypoint of the stress paths is a sudden
 // turn), and until the autopilot has responded (T) nothing the filter commands moves the drone:
@@ -434,12 +440,15 @@ Response response(const control::QuadrotorModel& m, double t) {
 
 }  // namespace
 
-Vec3 coasting(const FilterState& x, const control::QuadrotorModel& m, double t) {
+Vec3 coasting(const FilterState& x, const control::QuadrotorModel& m, double t) { return held_flight(x, m, Vec3::Zero(), t); }
+
+Vec3 held_flight(const FilterState& x, const control::QuadrotorModel& m, const Vec3& u, double t) {
   const Response r = response(m, t);
-  const double tz = m.vertical_time_constant;
-  return {x.position.x() + x.velocity.x() * r.a1 + kGravity * x.tilt.x() * r.g2,
-          x.position.y() + x.velocity.y() * r.a1 + kGravity * x.tilt.y() * r.g2,
-          x.position.z() + x.velocity.z() * tz * (1 - std::exp(-t / tz))};
+  const double tz = m.vertical_time_constant, lag = tz * (1 - std::exp(-t / tz));
+  const double push = kGravity * m.max_tilt * r.h;
+  return {x.position.x() + x.velocity.x() * r.a1 + kGravity * x.tilt.x() * r.g2 + push * u.x(),
+          x.position.y() + x.velocity.y() * r.a1 + kGravity * x.tilt.y() * r.g2 + push * u.y(),
+          x.position.z() + x.velocity.z() * lag + m.max_vertical_speed * u.z() * (t - lag)};
 }
 
 Vec3 world_tilt(double roll, double pitch, double yaw) {
@@ -638,6 +647,21 @@ FilterResult filter_command(const FilterState& x, const control::Command& wanted
       if (auto p = projector.project(rows_at(mid))) best = *p, hi = mid;
       else lo = mid;
     }
+    // At the least relaxation the feasible set is a sliver, and the projection onto it is
+    // decided by whatever tiny component the binding rows have: a closest approach's normal
+    // with a z of 1e-4 flipped the vertical command between -1 and +1 every step and a drone
+    // that was climbing out over a prop never climbed (stress seed 6 episode 491). A little
+    // more room lets the directions the binding rows hardly depend on keep the controller's.
+    // Only the rows that make the sliver (tight at the least relaxation) get the room; the
+    // others keep their bound, so no condition that could be met is given up for it.
+    const double settled = std::min(res.worst_before, hi + std::max(kRelaxSlack, kRelaxShare * hi));
+    std::vector<Row> rows = rows_at(hi);
+    const size_t first = rows.size() - used.size();
+    for (size_t k = 0; k < used.size(); ++k) {
+      Row& r = rows[first + k];
+      if (r.g.dot(best) - r.b < kTightRow) r.b = bound(all[used[k]], settled);
+    }
+    if (auto p = projector.project(rows)) best = *p;
     return best;
   };
   Vec3 sol = solve();

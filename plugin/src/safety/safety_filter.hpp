@@ -26,6 +26,9 @@ struct FilterState {
 // its velocity decaying with drag, its measured tilt relaxing to level (so it still accelerates
 // as it leans now for about attitude_time_constant), its vertical speed relaxing to 0.
 Vec3 coasting(const FilterState& x, const control::QuadrotorModel& m, double t);
+// The same with the world-frame command u (safety::command_vector) held from now: the tilt
+// relaxing from the measured one to max_tilt u, the vertical speed to max_vertical_speed u_z.
+Vec3 held_flight(const FilterState& x, const control::QuadrotorModel& m, const Vec3& u, double t);
 // The world-frame tilt of an attitude (roll > 0 right side down, pitch > 0 nose up) at `yaw`.
 Vec3 world_tilt(double roll, double pitch, double yaw);
 
