@@ -95,8 +95,12 @@ set_tests_properties(stress_small PROPERTIES TIMEOUT 600)
 # while dc_step refused two coincident framed targets; it holds the framing now. 1:351: a box
 # pinning a drone against a wall, none once the filter takes the way over the top. 4:343, 3:1,
 # 4:118: framing drones dodging props towards running actors, none once dodge points are
-# kept clear of the actors too.
-foreach(case IN ITEMS 1:84 1:211 1:268 1:389 1:477 2:9 2:127 2:140 2:196 2:200 2:451 1:348 1:468 3:235 3:409 3:422 3:47 3:76 1:351 4:343 3:1 4:118)
+# kept clear of the actors too. 6:491 to 5:327 (unseen seeds, 2026-12-25): a vertical command
+# flipping every step at the least relaxation (6:491), drones caught between two ways out
+# (6:417, between two actors) and filtered commands predicted inside the margin, none with the
+# held escapes.
+foreach(case IN ITEMS 1:84 1:211 1:268 1:389 1:477 2:9 2:127 2:140 2:196 2:200 2:451 1:348 1:468 3:235 3:409 3:422 3:47 3:76 1:351 4:343 3:1 4:118
+                      6:491 6:417 6:450 6:268 6:337 6:392 6:67 5:318 5:320 5:325 5:327)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 seed)
   list(GET parts 1 episode)

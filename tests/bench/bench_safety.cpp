@@ -46,6 +46,30 @@ void BM_SafetyStep(benchmark::State& st) {
 }
 BENCHMARK(BM_SafetyStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The held-escape fallback on a binding step (docs/safety.md, "Held escapes"): the filtered
+// command's held flight alone (arg 0: a previous escape is being checked against it, the
+// common case once one is under way) or the whole search over the 51 constant commands
+// (arg 1: the filter's command is predicted inside radius + margin). No scene: no FCL queries.
+void BM_HeldEscape(benchmark::State& st) {
+  const bool search = st.range(0) != 0;
+  const Surroundings env = crowd(true);
+  const SafetySettings s;
+  const control::QuadrotorModel m;
+  const Vec3 p(0, 0.1, 1.5), v(0.2, 0.1, 0);
+  const FilterState x{p, v, 0, Vec3(0.02, -0.01, 0)};
+  // A command straight into the crossing drone's line (predicted inside), or one far out of it.
+  const Vec3 filtered = search ? Vec3::Zero() : Vec3(0, 1, 1);
+  int flown = 0;
+  for (auto _ : st) {
+    const auto u = held_escape(env, x, m, filtered, true, std::nullopt, 0.35 + s.margin, s.horizon);
+    flown += u.has_value();
+    benchmark::DoNotOptimize(u);
+  }
+  st.SetLabel(search ? "search (filtered command predicted inside)" : "check (filtered command keeps clear)");
+  st.counters["flown"] = benchmark::Counter(flown, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_HeldEscape)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace dronecine::safety
 

@@ -164,7 +164,9 @@ void Director::filter_command(const safety::Surroundings& env, Drone& d, double 
 
 void Director::held_escape(const safety::Surroundings& env, Drone& d, const safety::FilterState& x, safety::FilterResult& res) {
   // Only while the filter binds (or an escape is under way): a command it left alone met every
-  // condition with room.
+  // condition with room. Taken only where the conditions cannot be met, it left 4 avoidable
+  // contacts in stress seed 6's 500 episodes; also where the filtered command held is predicted
+  // inside radius + margin (here), 2 (docs/safety.md).
   if (!res.changed && !d.held_escape) return;
   const auto& model = d.controller->settings().model;
   d.held_escape = safety::held_escape(env, x, model, safety::command_vector(res.command, x.yaw), res.worst_excess <= kEscapeExcess,

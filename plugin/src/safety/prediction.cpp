@@ -311,11 +311,14 @@ double flight_margin(const Surroundings& s, const std::function<Vec3(double)>& d
 std::optional<Vec3> held_escape(const Surroundings& s, const FilterState& x, const control::QuadrotorModel& m,
                                 const Vec3& filtered, bool filter_met, const std::optional<Vec3>& previous, double need,
                                 double horizon) {
-  const auto margin = [&](const Vec3& u, bool with_static) {
-    return flight_margin(s, [&](double t) { return held_flight(x, m, u, t); }, horizon, need, kHeldStaticTime, with_static);
+  const auto margin = [&](const Vec3& u, bool with_static, double static_until = kHeldStaticTime) {
+    return flight_margin(s, [&](double t) { return held_flight(x, m, u, t); }, horizon, need, static_until, with_static);
   };
+  // What stands still is the filter's alone while it meets its conditions: their braking
+  // distance is exact for it, and a command held for a second towards a wall the filter will
+  // brake before is no reason to leave the shot (the default scenario's master near a wall).
+  if (filter_met && margin(filtered, false, 0) >= 0) return std::nullopt;
   const double kept = margin(filtered, true);
-  if (filter_met && kept >= 0) return std::nullopt;
   // The candidates at the limits of the body's tilt box (at its present yaw: the escape holds it).
   const Vec3 r(std::cos(x.yaw), std::sin(x.yaw), 0), f(-std::sin(x.yaw), std::cos(x.yaw), 0);
   std::vector<Vec3> candidates;

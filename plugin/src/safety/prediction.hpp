@@ -55,11 +55,13 @@ double flight_margin(const Surroundings& s, const std::function<Vec3(double)>& d
 
 // The fallback of the last-line filter (docs/safety.md, "Held escapes"). Its conditions are
 // linear, each about one moment of one hazard; where no command meets them all, their least
-// relaxation can split the difference between two ways out and take neither. The held flights
-// (safety::held_flight) of constant commands at the limits (full tilt towards one of 16 world
-// headings or none, each climbing, level or descending) are then compared by the margin they
-// keep (flight_margin, static geometry over their first second), and the best is flown while
-// it keeps clearly more than the filter's own command would held.
+// relaxation can split the difference between two ways out and take neither, and where they
+// are met the filtered command held may still be predicted to come inside radius + margin of
+// a moving hazard (what stands still is left to the conditions while they are met).
+// In either case the held flights (safety::held_flight) of constant commands at the limits
+// (full tilt towards one of 16 world headings or none, each climbing, level or descending)
+// are compared by the margin they keep (flight_margin, static geometry over their first
+// second), and the best is flown while it keeps more than the filter's own command would held.
 //   filtered: the filter's command (world-frame u); filter_met: it meets every condition;
 //   previous: the escape flown last step (kept while nearly as good, so two headings of equal
 //   promise do not alternate); need: radius + margin.
