@@ -21,18 +21,23 @@ Surroundings crowd(bool near) {
   return env;
 }
 
+// The drone both benchmarks ask about: flying slowly, leaning a little, as a flying drone is
+// (the closest approaches follow its coasting path, as in the director).
+struct Asker {
+  SafetySettings s;
+  control::QuadrotorModel m;
+  Vec3 p{0, 0.1, 1.5}, v{0.2, 0.1, 0};
+  FilterState x{p, v, 0, Vec3(0.02, -0.01, 0)};
+};
+
 void BM_SafetyStep(benchmark::State& st) {
   const bool near = st.range(0) != 0;
   const Surroundings env = crowd(near);
-  const SafetySettings s;
-  const control::QuadrotorModel m;
-  const Vec3 p(0, 0.1, 1.5), v(0.2, 0.1, 0);
+  const Asker a;
+  const auto& [s, m, p, v, x] = a;
   control::Command wanted;
   wanted.pitch = -0.3;
   int changed = 0;
-  // Leaning a little, as a flying drone is: the closest approaches follow its coasting path,
-  // as in the director.
-  const FilterState x{p, v, 0, Vec3(0.02, -0.01, 0)};
   const auto drone_at = [&](double t) { return coasting(x, m, t); };
   for (auto _ : st) {
     auto hazards = hazards_at(env, p, p + v * 0.5, INFINITY, s);
@@ -53,15 +58,12 @@ BENCHMARK(BM_SafetyStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 void BM_HeldEscape(benchmark::State& st) {
   const bool search = st.range(0) != 0;
   const Surroundings env = crowd(true);
-  const SafetySettings s;
-  const control::QuadrotorModel m;
-  const Vec3 p(0, 0.1, 1.5), v(0.2, 0.1, 0);
-  const FilterState x{p, v, 0, Vec3(0.02, -0.01, 0)};
+  const Asker a;
   // A command straight into the crossing drone's line (predicted inside), or one far out of it.
   const Vec3 filtered = search ? Vec3::Zero() : Vec3(0, 1, 1);
   int flown = 0;
   for (auto _ : st) {
-    const auto u = held_escape(env, x, m, filtered, true, std::nullopt, 0.35 + s.margin, s.horizon);
+    const auto u = held_escape(env, a.x, a.m, filtered, true, std::nullopt, 0.35 + a.s.margin, a.s.horizon);
     flown += u.has_value();
     benchmark::DoNotOptimize(u);
   }
