@@ -8,6 +8,8 @@
 #include "director/director.hpp"
 #include "director/framing_goal.hpp"
 #include "orientation/feasible_orientation.hpp"
+#include "scene/scene.hpp"
+#include "scene/triangle_mesh.hpp"
 #include "toric/drone_toric_space.hpp"
 #include "toric/toric_surface.hpp"
 
@@ -147,6 +149,95 @@ TEST(Anticipation, PredictsAndEstimates) {
   const Vec3 now = d.viewpoint(d.drone(drone)), ahead = d.viewpoint(d.drone(drone), 1.0);
   EXPECT_NEAR((ahead - now - vel).norm(), 0.0, 0.05);
   EXPECT_NEAR((d.viewpoint_velocity(d.drone(drone)) - vel).norm(), 0.0, 0.05);
+}
+
+namespace {
+
+// Walks both targets at vel for n frames, the drone standing where studio() put it.
+void walk(Director& d, Id a, Id b, const Vec3& vel, int n, const World& w = World{}) {
+  Vec3 pa = d.target(a).position, pb = d.target(b).position;
+  const double dt = 1.0 / 30;
+  for (int k = 0; k < n; ++k) {
+    pa += vel * dt;
+    pb += vel * dt;
+    d.set_target(a, {pa, 0, vel});
+    d.set_target(b, {pb, 0, vel});
+    d.step(w, dt, {});
+  }
+}
+
+void anticipate(Director& d, double horizon) {
+  DirectorSettings s = d.settings();
+  s.anticipation_horizon = horizon;
+  d.set_settings(s);
+}
+
+}  // namespace
+
+// The horizon is the time the drone needs to meet its viewpoint: walkers it can catch are
+// anticipated, runners faster than it even at its top speed are not (the goal 2 s ahead of
+// them was never reached: run_stop_turn's master held 5% of its ticks within 0.1).
+TEST(Anticipation, HorizonFallsToZeroForTargetsTheDroneCannotCatch) {
+  ViewRequest v;
+  v.view_tolerance = 0;
+  {
+    Id drone, a, b;
+    Director d;
+    studio(d, drone, a, b);
+    anticipate(d, 2);
+    v.targets[0] = a;
+    v.targets[1] = b;
+    d.request_framing(drone, v);
+    walk(d, a, b, Vec3(0.5, 0, 0), 60);
+    EXPECT_GT(d.drone(drone).horizon, 1.0) << "walkers at 0.5 m/s, the drone 5 m away at 1.2 m/s cruise";
+  }
+  {
+    Id drone, a, b;
+    Director d;
+    studio(d, drone, a, b);
+    anticipate(d, 2);
+    v.targets[0] = a;
+    v.targets[1] = b;
+    d.request_framing(drone, v);
+    walk(d, a, b, Vec3(0, 4, 0), 60);  // away from the drone at twice its top speed
+    EXPECT_EQ(d.drone(drone).horizon, 0.0);
+    const Drone& dr = d.drone(drone);
+    EXPECT_LT((dr.out.viewpoint - d.viewpoint(dr, 0)).norm(), 1e-9) << "the goal is where they are";
+  }
+}
+
+// Targets walking at a wall: the viewpoint predicted 2 s ahead lies beyond the flight volume,
+// where no plan can end (Fly.TwoDroneScenario... planned to an invalid goal). The horizon is
+// shortened so the goal stays where the drone fits.
+TEST(Anticipation, PredictedGoalStaysInsideTheFlightVolume) {
+  // A floor slab x, y in [0, 14], the flight volume above it up to 3 m.
+  const double xyz[] = {0, 0, -0.1, 14, 0, -0.1, 14, 14, -0.1, 0, 14, -0.1, 0, 0, 0, 14, 0, 0, 14, 14, 0, 0, 14, 0};
+  const int32_t tri[] = {0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
+                         1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7};
+  scene::SceneSettings ss;
+  ss.floor_z = 0;
+  ss.ceiling_z = 3;
+  const scene::Scene sc(scene::mesh_from_arrays(xyz, 8, tri, 12, ss.import), ss);
+  World w;
+  w.scene = &sc;
+  Id drone, a, b;
+  Director d;
+  studio(d, drone, a, b);
+  anticipate(d, 2);
+  ViewRequest v;
+  v.targets[0] = a;
+  v.targets[1] = b;
+  v.view_tolerance = 0;
+  d.request_framing(drone, v);
+  // Towards the drone's side wall (y = 0) at 1 m/s: the viewpoint, on the drone's side of the
+  // pair, would leave the volume within the horizon.
+  walk(d, a, b, Vec3(0, -1, 0), 45, w);
+  const Drone& dr = d.drone(drone);
+  const double radius = dr.spec.radius;
+  ASSERT_TRUE(sc.sphere_collides(d.viewpoint(dr, 2.0), radius)) << "the test's walk puts the 2 s prediction outside";
+  EXPECT_FALSE(sc.sphere_collides(dr.out.viewpoint, radius)) << "goal " << dr.out.viewpoint.transpose();
+  EXPECT_GT(dr.horizon, 0.0) << "shortened, not dropped";
+  EXPECT_LT(dr.horizon, 2.0);
 }
 
 // Where the composition cannot be realised exactly within the tolerance, the least-residual

@@ -205,6 +205,7 @@ void Director::request_framing(Id id, const ViewRequest& view) {
   d.mode = Mode::Framing;
   d.assigned_viewpoint.reset();
   if (!held) {
+    d.sustained_viewpoint_velocity = viewpoint_velocity(d);
     d.horizon = arrival_time(d);  // a new shot: its goal may jump, later ones move smoothly
     update_framing_goal(d, true);  // feasibility is known at request time
   }
@@ -417,6 +418,7 @@ void Director::update_drone(const World& w, Id id, Drone& d, double dt, bool sla
   if (d.mode == Mode::Framing && !d.out.framing_held) {
     advance_horizon(d, dt);
     update_framing_goal(d, false);
+    keep_goal_in_free_space(w, d);
     d.out.viewpoint = viewpoint(d, d.horizon);
     d.out.viewpoint_speed = viewpoint_velocity(d).norm();
     const bool goal_moved = (d.out.viewpoint - d.planned_viewpoint).norm() > settings_.replan_distance &&

@@ -234,6 +234,7 @@ class Director {
   void estimate_target_velocities(double dt);
   double arrival_time(const Drone& d) const;
   void advance_horizon(Drone& d, double dt) const;
+  void keep_goal_in_free_space(const World& w, Drone& d) const;
   // Coordination (director_coordination.cpp), in the order coordinate_slaves runs it.
   void coordinate_slaves(const World& w);
   std::optional<roadmap::ConvexRegion> master_frustum_region() const;

@@ -172,6 +172,8 @@ struct Drone {
   // Seconds ahead the goal's targets are predicted (anticipation.cpp): the drone's time to
   // arrive, changed at a bounded rate so the goal never jumps between frames or at a replan.
   double horizon = 0;
+  // The viewpoint's velocity low-passed over about a second: what arrival_time predicts with.
+  Vec3 sustained_viewpoint_velocity = Vec3::Zero();
   // The per-frame orientation solves: the camera's at the drone (orient), and the
   // feasibility ones at the roll-aware and at the asked viewpoint (update_framing_goal).
   OrientationMemo camera_memo, goal_memo, asked_memo;
