@@ -301,11 +301,21 @@ TEST_P(DirectorApiModes, RemovingADroneInFlightLeavesTheOthersFlying) {
   EXPECT_EQ(dc_drone_get_path(ctx.c, s.drone, &pts, &n), DC_ERROR_UNKNOWN_ID);
   dc_last_error(ctx.c);
   s.tracked.erase(s.tracked.begin());
-  fly_for(s.tracked, 200);
+  fly_for(s.tracked, 30);
   EXPECT_EQ(result_count(ctx.c), 1);
+  // Its flying time: the path it flies at the framing cruise, plus 3 s to accelerate and
+  // settle. A fixed 200 frames was too short once a roll-aware viewpoint (view_tolerance 0.3)
+  // put the shot 9 m of path away: the drone was 2.7 m short and still flying steadily.
+  ASSERT_EQ(dc_drone_get_path(ctx.c, other, &pts, &n), DC_OK);
+  double length = 0;
+  for (int32_t i = 1; i < n; ++i) length += dist(pts[i], pts[i - 1]);
+  const auto set = dc_default_director_settings();
+  const double budget = length / (set.framing_speed_fraction * ds.max_speed) + 3.0;
+  fly_for(s.tracked, static_cast<int>(budget / kDt));
   const auto& o = output_of(ctx.c, other);
   EXPECT_GE(o.replans, 1);
-  EXPECT_LT(dist(s.tracked[0].state.position, o.viewpoint), 0.5) << "the remaining drone reached its shot";
+  EXPECT_LT(dist(s.tracked[0].state.position, o.viewpoint), 0.5)
+      << "the remaining drone reached its shot within " << budget << " s (path " << length << " m)";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothModes, DirectorApiModes, testing::Values(Planning::Sync, Planning::Async), mode_name);
