@@ -395,7 +395,7 @@ void expect_continuous_takeups(bool anticipate) {
   const auto ds = dc_default_drone_settings();
   dc_vec3 last_goal = s.tracked[0].state.position, last_vel{0, 0, 0};
   int takeups_in_flight = 0;
-  double worst_jump = 0, worst_dv = 0;
+  double worst_jump = 0, worst_dv = 0, worst_any_jump = 0;
   for (int k = 0; k < 300; ++k) {
     // The actors walk along x and back: the framing goal moves, the director replans.
     const double x = 1.5 * std::sin(k * kDt * 0.8);
@@ -410,29 +410,35 @@ void expect_continuous_takeups(bool anticipate) {
       worst_jump = std::max(worst_jump, dist(o.goal, last_goal));
       worst_dv = std::max(worst_dv, dist(o.goal_velocity, last_vel));
     }
+    if (k > 0 && !(o.safety_flags & (DC_SAFETY_DODGING | DC_SAFETY_ESCAPING))) worst_any_jump = std::max(worst_any_jump, dist(o.goal, last_goal));
     last_goal = o.goal;
     last_vel = o.goal_velocity;
     fly(ctx.c, s.tracked);
   }
   ASSERT_GE(takeups_in_flight, 1) << "the walk made the drone replan in flight";
+  // Between take-ups too: a chase past the path's end that stops while the next plan runs
+  // does not snap the goal back to the path's end (0.7 m in a frame, with anticipation).
+  EXPECT_LE(worst_any_jump, ds.max_speed * kDt * 1.5) << "goal jump in any frame";
   // One frame at full speed: the new curve starts where the drone is, not where it was when
   // the plan was asked for.
   EXPECT_LE(worst_jump, ds.max_speed * kDt * 1.5) << "goal jump when a replan is taken up";
-  // The speed change one frame of full acceleration allows, with margin for the turn. Not
-  // yet met with anticipation (1.25 m/s): see TakingUpAReplanWithAnticipation... below.
-  if (!anticipate) EXPECT_LE(worst_dv, 0.5) << "goal velocity jump when a replan is taken up";
+  // The speed change one frame of full acceleration allows, with margin for the turn. With
+  // anticipation a replan's path can leave 35 degrees off the flight (a curve at rest starts
+  // along its path, and the follower takes up only the speed along it): 0.69 m/s measured,
+  // the perpendicular part of the drone's 1.2 m/s. Curves from the drone's motion
+  // (plan_from_motion) would remove it; the 1.25 m/s jumps were the chase's (below).
+  EXPECT_LE(worst_dv, anticipate ? 0.75 : 0.5) << "goal velocity jump when a replan is taken up";
 }
 
 TEST(DirectorAsync, TakingUpAReplanKeepsTheGoalContinuous) { expect_continuous_takeups(false); }
 
 // With anticipation the goal of the walkers swinging along x leads them, so replans reverse or
 // turn the path while the drone flies at cruise: the goal jumped 0.25 m at a take-up (the
-// horizon re-derived at each replan; now it moves at a bounded rate). Still open: the
-// reference velocity drops 1.25 m/s in a frame at one take-up (a curve at rest leaves its start
-// against the drone's flight, and the follower takes up no speed on it), and 0.91 at another
-// (the chase past the path's end had moved the reference the new way while its feed-forward
-// velocity pointed the old way). Starting such curves with the drone's velocity fixed the
-// first but held shots far worse (default master 89% -> 41% within 0.1; docs/benchmarks.md).
+// horizon re-derived at each replan; now it moves at a bounded rate), and the reference
+// velocity jumped 1.25-1.35 m/s at take-ups: the chase past the path's end stopped while the
+// plan ran (the viewpoint left the path's end by replan_distance), the reference snapped back
+// to the path's end (0.7 m in a frame) and the take-up started from that jump. The stopped
+// chase now brakes from its last motion (director_motion.cpp).
 TEST(DirectorAsync, TakingUpAReplanWithAnticipationKeepsTheGoalContinuous) { expect_continuous_takeups(true); }
 
 // A master and two coordinated slaves with the actors walking, in lockstep with the workers:

@@ -126,6 +126,7 @@ void Director::start_follower(Drone& d) {
   const Vec3 lead = d.curve->evaluate(std::min(0.05, d.curve->duration() / 100)) - d.curve->evaluate(0);
   if (lead.norm() > 0) fs.initial_speed = std::max(0.0, d.state.velocity.dot(lead.normalized()));
   d.follower = std::make_unique<trajectory::TimeFreeFollower>(d.curve, fs);
+  d.chasing = false;
 }
 
 namespace {
@@ -212,11 +213,29 @@ void Director::follow(const World& w, Drone& d, double dt) {
       if (vel.norm() > step / dt) vel *= (step / dt) / vel.norm();
       ref.velocity = vel;
       ref.acceleration = Vec3::Zero();
+      d.chasing = true;
+    } else if (d.chasing && at_end) {
+      // The chase stopped (the viewpoint left the path's end by replan_distance, or the way
+      // to it is no longer free) before a new plan landed: the reference snapped back to the
+      // path's end, up to 0.75 m in a frame, and the next take-up started from that jump.
+      // Instead it brakes from the chase's last motion at the planning acceleration, where
+      // the way is free, else stops where it is.
+      const Vec3 v = d.out.goal_velocity;
+      const double speed = v.norm(), slower = std::max(0.0, speed - d.spec.limits.max_acceleration * dt);
+      const Vec3 vel = speed > 0 ? Vec3(v * (slower / speed)) : Vec3::Zero();
+      const Vec3 next = d.out.goal + vel * dt;
+      const bool free = !w.scene || plan::segment_free(*w.scene, d.out.goal, next, d.spec.radius);
+      ref.position = free ? next : d.out.goal;
+      ref.velocity = free ? vel : Vec3::Zero();
+      ref.acceleration = Vec3::Zero();
     }
   } else {
     ref.position = d.hold;
   }
-  if (d.dodge) ref = control::Reference{*d.dodge};  // safety first: out of a hazard's way, then stop
+  if (d.dodge) {
+    ref = control::Reference{*d.dodge};  // safety first: out of a hazard's way, then stop
+    d.chasing = false;  // back on the path's end afterwards, not braking about the dodge point
+  }
   d.out.goal = ref.position;
   d.out.goal_velocity = ref.velocity;
   orient(d, d.state.position);

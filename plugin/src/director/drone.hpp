@@ -172,6 +172,8 @@ struct Drone {
   // Seconds ahead the goal's targets are predicted (anticipation.cpp): the drone's time to
   // arrive, changed at a bounded rate so the goal never jumps between frames or at a replan.
   double horizon = 0;
+  // Following the live viewpoint past the end of the current curve (director_motion.cpp).
+  bool chasing = false;
   // The viewpoint's velocity low-passed over about a second: what arrival_time predicts with.
   Vec3 sustained_viewpoint_velocity = Vec3::Zero();
   // The per-frame orientation solves: the camera's at the drone (orient), and the
