@@ -28,7 +28,8 @@ namespace DroneCine
         public double DronePrediction;       // s: other drones' planning boxes reach this far ahead; default 1
         public int PlanFromMotion;           // 1: replans start with the drone's velocity and acceleration; default 0
         // s, [0, 10]: framing goals planned for the targets predicted this far ahead at most
-        // (their time to arrive), the moving viewpoint followed with feed-forward; 0: off
+        // (the drone's time to meet its viewpoint, 0 if it cannot), the moving viewpoint
+        // followed with feed-forward; 0: off (the default)
         public double AnticipationHorizon;
 
         public static DirectorSettings Default() { return Native.dc_default_director_settings(); }

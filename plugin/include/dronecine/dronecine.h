@@ -530,9 +530,11 @@ typedef struct dc_director_settings {
   double drone_prediction;        /* s: other drones' planning boxes reach this far ahead; default 1 */
   int32_t plan_from_motion;       /* 1: replans start with the drone's velocity and acceleration; default 0 */
   /* s, [0, 10]: framing goals are planned for the targets predicted from their velocities
-   * (dc_target_set's, else estimated from their poses) over the drone's time to arrive, at
-   * most this far ahead, and the drone follows the moving viewpoint with its velocity as
-   * feed-forward; 0 plans for where the targets are now. docs/director.md. */
+   * (dc_target_set's, else estimated from their poses) over the time the drone needs to meet
+   * its moving viewpoint (0 when it cannot catch it even at max_speed; shortened where the
+   * predicted viewpoint leaves free space), at most this far ahead, and the drone follows
+   * the moving viewpoint with its velocity as feed-forward; 0 plans for where the targets
+   * are now. docs/director.md. */
   double anticipation_horizon;
 } dc_director_settings;
 

@@ -70,12 +70,15 @@ struct DirectorSettings {
   // reaches its moving viewpoint later and the framing error rises (docs/trajectory.md).
   bool plan_from_motion = false;
   // Anticipation (anticipation.cpp): a framing goal is planned for the targets predicted from
-  // their velocities over the drone's time to arrive, at most this many seconds ahead; 0 (the
-  // default) plans for where they are. 2 s is the value measured (a drone crosses half the
-  // studio at framing cruise in that time; walkers seldom keep a heading much longer). Off by
-  // default: with it and view_tolerance 0.3 on, a take-up's reference velocity still jumps
-  // (1.25 m/s), a two-drone flight plans to an invalid goal and a drone 7 s after another's
-  // removal is still 2.7 m from its shot (docs/benchmarks.md, "Held framing").
+  // their velocities over the time the drone needs to meet its moving viewpoint (0 when it
+  // cannot, and shortened where the prediction leaves free space), at most this many seconds
+  // ahead; 0 (the default) plans for where they are. 2 s is the value measured (a drone
+  // crosses half the studio at framing cruise in that time; walkers seldom keep a heading much
+  // longer). Off by default: with it and view_tolerance 0.3 on, the emulated default flight's
+  // pitch saturates on 81 of 376 ticks (40 without; Fly.*, limit 47), a replan's path leaving
+  // 35 degrees off the flight turns the reference velocity 0.69 m/s in a frame, and
+  // run_stop_turn's master holds its shot worse than with the defaults (62% against 77% of
+  // held ticks within 0.1; docs/benchmarks.md, "Held framing", 2026-12-25 s7).
   double anticipation_horizon = 0.0;
   // A fallback plan (section 6.1's regions are blocking it) drops the director's own regions
   // that come within two drone radii plus this much air of its start or goal (metres): the

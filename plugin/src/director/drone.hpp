@@ -64,10 +64,10 @@ struct ViewRequest {
   // How far (DTS units) the viewpoint may move from (phi, theta) for the zero-roll camera to
   // place both targets exactly (framing_goal.hpp). 0.3 is a 15% step of theta's range: an
   // apex view stays an apex view, an external one external. Opt-in (0: the paper's
-  // viewpoint): with 0.3 and anticipation on the default master holds its shot within 0.1 on
-  // 89% of held ticks instead of 34%, but the motion regresses (replans turn harder, a replan's
-  // take-up jumps the goal, the default scenario's tracking error exceeds the paper's 0.4 m):
-  // docs/benchmarks.md, "Held framing".
+  // viewpoint): with 0.3 and anticipation 2 s the default master holds its shot within 0.1 on
+  // 93% of held ticks instead of 33%, but not every shot is held better (run_stop_turn's
+  // master 62% against 77%) and anticipation makes the emulated flight's pitch saturate
+  // twice as often: docs/benchmarks.md, "Held framing".
   double view_tolerance = 0.0;
 };
 
