@@ -4,6 +4,7 @@
 #include <random>
 #include <string>
 
+#include "plan/endpoints.hpp"
 #include "scene/clearance_cache.hpp"
 #include "scene/scene.hpp"
 
@@ -106,5 +107,42 @@ TEST(ClearanceCache, FarAndNonFinitePointsFallBackToFcl) {
     const double want = s.static_clearance(p), got = cache.static_clearance(s, p);
     if (std::isnan(want)) EXPECT_TRUE(std::isnan(got));
     else EXPECT_EQ(got, want) << p.transpose();
+  }
+}
+
+// plan::segment_free with a memo must trace the same points and answer the same as without:
+// the director's chase check (director_motion.cpp) asks it every frame, the segment a few
+// centimetres from the last, and a different answer would change the flight.
+TEST(ClearanceCache, CachedSegmentTraceAnswersAsTheSceneDoes) {
+  for (const char* name : {"studio.obj", "bench_low_18x18x4.obj"}) {
+    Scene s = load(name);
+    // Moving obstacles too: the trace's clearance is the lower of static and dynamic.
+    Shape ball;
+    ball.kind = ShapeKind::Sphere;
+    ball.radius = 0.4;
+    ball.centre = 0.5 * (s.bounds().min + s.bounds().max);
+    s.obstacles().add(ball);
+    StaticClearanceCache cache(4), two;
+    Walk from(s.bounds(), 11), offset_walk(s.bounds(), 12);
+    std::mt19937_64 rng(13);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Vec3 offset(0.6, 0, 0);
+    int free = 0, blocked = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Vec3 a = from.next();
+      // The far end drifts about the near one: 0-1.1 m away, as the chase's viewpoint is.
+      offset += 0.05 * Vec3(u(rng), u(rng), u(rng));
+      if (offset.norm() > 1.1) offset *= 1.1 / offset.norm();
+      const Vec3 b = a + offset;
+      const bool want = plan::segment_free(s, a, b, 0.2);
+      ASSERT_EQ(plan::segment_free(s, a, b, 0.2, cache), want) << name << " query " << i;
+      ASSERT_EQ(plan::segment_free(s, a, b, 0.2, two), want) << name << " query " << i;
+      (want ? free : blocked) += 1;
+    }
+    // Both answers were exercised.
+    EXPECT_GT(free, 400) << name;
+    EXPECT_GT(blocked, 400) << name;
+    // Four centres hold a trace along a metre better than two.
+    EXPECT_LT(cache.stats().refreshes, two.stats().refreshes) << name;
   }
 }

@@ -196,7 +196,7 @@ void Director::follow(const World& w, Drone& d, double dt) {
     // near the path's end and along a free segment; anything else waits for a new plan.
     const bool chase = d.mode == Mode::Framing && at_end && !d.out.framing_held &&
                        (d.out.viewpoint - d.curve->evaluate(d.curve->duration())).norm() < settings_.replan_distance &&
-                       (!w.scene || plan::segment_free(*w.scene, d.out.goal, d.out.viewpoint, d.spec.radius));
+                       (!w.scene || plan::segment_free(*w.scene, d.out.goal, d.out.viewpoint, d.spec.radius, d.trace_cache));
     if (chase) {
       // The targets keep moving after the path ends: follow the live viewpoint, aiming at
       // where it will be next frame (its velocity as feed-forward), but never faster than the
@@ -224,7 +224,7 @@ void Director::follow(const World& w, Drone& d, double dt) {
       const double speed = v.norm(), slower = std::max(0.0, speed - d.spec.limits.max_acceleration * dt);
       const Vec3 vel = speed > 0 ? Vec3(v * (slower / speed)) : Vec3::Zero();
       const Vec3 next = d.out.goal + vel * dt;
-      const bool free = !w.scene || plan::segment_free(*w.scene, d.out.goal, next, d.spec.radius);
+      const bool free = !w.scene || plan::segment_free(*w.scene, d.out.goal, next, d.spec.radius, d.trace_cache);
       ref.position = free ? next : d.out.goal;
       ref.velocity = free ? vel : Vec3::Zero();
       ref.acceleration = Vec3::Zero();

@@ -184,6 +184,10 @@ struct Drone {
   OrientationMemo camera_memo, goal_memo, asked_memo;
   // The safety layer's static-clearance queries around this drone (exact, see the class).
   scene::StaticClearanceCache clearance_cache;
+  // The chase's segment traces (follow), its own memo so they do not evict the safety
+  // layer's centres: up to about a metre long (replan_distance past the path's end, plus
+  // end_capture), so four centres of StaticClearanceCache::kRadius hold the whole trace.
+  scene::StaticClearanceCache trace_cache{4};
 };
 
 }  // namespace dronecine::director

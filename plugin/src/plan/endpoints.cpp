@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "scene/clearance_cache.hpp"
 #include "scene/scene.hpp"
 
 namespace dronecine::plan {
@@ -38,18 +39,39 @@ void add_sphere_links(const PlanInputs& in, const Vec3& p, int32_t s, bool trace
 
 }  // namespace
 
-bool segment_free(const scene::Scene& scene, const Vec3& a, const Vec3& b, double r) {
+namespace {
+
+template <class Clearance>
+bool trace_segment(const scene::Scene& scene, const Vec3& a, const Vec3& b, double r, Clearance&& clearance) {
   const Vec3 d = b - a;
   const double len = d.norm();
   double t = 0;
   for (int step = 0; step < kMaxTraceSteps; ++step) {
     const Vec3 p = len > 0 ? Vec3(a + d * (t / len)) : a;
-    const double free = std::min(scene.clearance(p), scene.bounds().inner_distance(p)) - r;
+    const double free = std::min(clearance(p), scene.bounds().inner_distance(p)) - r;
     if (free < kTraceTolerance) return false;
     if (t >= len) return true;
     t = std::min(len, t + free);
   }
   return false;
+}
+
+}  // namespace
+
+bool segment_free(const scene::Scene& scene, const Vec3& a, const Vec3& b, double r) {
+  return trace_segment(scene, a, b, r, [&scene](const Vec3& p) { return scene.clearance(p); });
+}
+
+bool segment_free(const scene::Scene& scene, const Vec3& a, const Vec3& b, double r, scene::StaticClearanceCache& cache) {
+  return trace_segment(scene, a, b, r, [&](const Vec3& p) {
+    // Scene::clearance's own combination, its static part from the memo.
+    double c = cache.static_clearance(scene, p);
+    if (scene.obstacles().count() > 0) {
+      const double od = std::max(0.0, scene.obstacles().signed_distance(p, nullptr, nullptr));
+      if (od < c) c = od;
+    }
+    return c;
+  });
 }
 
 EndpointState connect_endpoint(const PlanInputs& in, const Vec3& p, Endpoint& out) {

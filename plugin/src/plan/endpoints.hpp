@@ -9,6 +9,7 @@
 
 namespace dronecine::scene {
 class Scene;
+class StaticClearanceCache;
 }
 
 namespace dronecine::plan {
@@ -42,5 +43,8 @@ EndpointState connect_endpoint(const PlanInputs& in, const Vec3& p, Endpoint& ou
 bool direct_link(const PlanInputs& in, const Endpoint& a, const Endpoint& b);
 // Sphere tracing on Scene::clearance (static and dynamic): true if a drone of radius r can fly a-b.
 bool segment_free(const scene::Scene& scene, const Vec3& a, const Vec3& b, double r);
+// The same trace and answer, the static clearance asked of a memo (exact, StaticClearanceCache):
+// for a segment traced again every frame a few centimetres from the last.
+bool segment_free(const scene::Scene& scene, const Vec3& a, const Vec3& b, double r, scene::StaticClearanceCache& cache);
 
 }  // namespace dronecine::plan

@@ -1,5 +1,7 @@
 #include "scene/clearance_cache.hpp"
 
+#include <algorithm>
+
 #include "scene/scene.hpp"
 
 namespace dronecine::scene {
@@ -11,8 +13,8 @@ StaticClearanceCache::Centre& StaticClearanceCache::centre_for(const Scene& scen
   };
   for (Centre& c : centres_)
     if (same(c.collision) && (p - c.at).norm() <= kRadius) return c;
-  // The least recently used centre moves to p.
-  Centre& c = centres_[0].used <= centres_[1].used ? centres_[0] : centres_[1];
+  // The least recently used centre moves to p (the first of equals).
+  Centre& c = *std::min_element(centres_.begin(), centres_.end(), [](const Centre& a, const Centre& b) { return a.used < b.used; });
   ++stats_.refreshes;
   c.at = p;
   c.collision = model;

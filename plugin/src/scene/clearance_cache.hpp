@@ -8,7 +8,6 @@
 // sphere-triangle routine on them: the same distance and nearest point as
 // Scene::static_clearance, exactly, at a fraction of a BVH query's cost. Not thread-safe:
 // one per drone, used on the engine thread.
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -35,6 +34,11 @@ class StaticClearanceCache {
   // More triangles than this near a centre: the full FCL query is as cheap.
   static constexpr size_t kMaxTriangles = 48;
 
+  // centres: how many points far apart are asked in turn and each keep their triangles (the
+  // safety layer's two; a trace along a segment a few times kRadius long needs more).
+  StaticClearanceCache() : StaticClearanceCache(2) {}
+  explicit StaticClearanceCache(size_t centres) : centres_(centres < 1 ? 1 : centres) {}
+
   // The same as scene.static_clearance(p, closest).
   double static_clearance(const Scene& scene, const geometry::Vec3& p, geometry::Vec3* closest = nullptr);
   const ClearanceCacheStats& stats() const { return stats_; }
@@ -51,8 +55,7 @@ class StaticClearanceCache {
   };
   Centre& centre_for(const Scene& scene, const geometry::Vec3& p);
 
-  // Two: the safety layer asks at the drone and at a point half a second ahead of it.
-  std::array<Centre, 2> centres_;
+  std::vector<Centre> centres_;
   uint64_t clock_ = 0;
   ClearanceCacheStats stats_;
 };
