@@ -61,6 +61,11 @@ TEST_P(ClearanceCacheScenes, AgreesWithFclOnRandomWalks) {
     expect_same_as_fcl(s, cache, walk, 3000);
     // What makes it worth having: most queries reuse a centre's triangles.
     EXPECT_LT(cache.stats().refreshes * 3, cache.stats().queries) << GetParam();
+    // As many centres as the director's drones keep: the same answers.
+    StaticClearanceCache many(12);
+    Walk again(s.bounds(), seed);
+    expect_same_as_fcl(s, many, again, 3000);
+    EXPECT_LE(many.stats().refreshes, cache.stats().refreshes) << GetParam();
   }
 }
 

@@ -183,7 +183,11 @@ struct Drone {
   // feasibility ones at the roll-aware and at the asked viewpoint (update_framing_goal).
   OrientationMemo camera_memo, goal_memo, asked_memo;
   // The safety layer's static-clearance queries around this drone (exact, see the class).
-  scene::StaticClearanceCache clearance_cache;
+  // Twelve centres: besides the drone and its lookahead point, the held-escape check samples
+  // several candidate flights a second long, which two centres re-gathered every frame
+  // (bench_coordination DirectorStep/1/1/0: refreshes 10.5% of queries with 2, 5.2% with 6,
+  // 3.5% with 12; docs/benchmarks.md).
+  scene::StaticClearanceCache clearance_cache{12};
   // The chase's segment traces (follow), its own memo so they do not evict the safety
   // layer's centres: up to about a metre long (replan_distance past the path's end, plus
   // end_capture), so four centres of StaticClearanceCache::kRadius hold the whole trace.
