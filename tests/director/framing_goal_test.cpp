@@ -178,28 +178,28 @@ void anticipate(Director& d, double horizon) {
 // anticipated, runners faster than it even at its top speed are not (the goal 2 s ahead of
 // them was never reached: run_stop_turn's master held 5% of its ticks within 0.1).
 TEST(Anticipation, HorizonFallsToZeroForTargetsTheDroneCannotCatch) {
-  ViewRequest v;
-  v.view_tolerance = 0;
-  {
-    Id drone, a, b;
-    Director d;
+  // A fresh studio, anticipation 2 s, the two actors framed and walked at `velocity` for 60 steps.
+  const auto framed_walk = [](Director& d, Id& drone, const Vec3& velocity) {
+    Id a, b;
     studio(d, drone, a, b);
     anticipate(d, 2);
+    ViewRequest v;
+    v.view_tolerance = 0;
     v.targets[0] = a;
     v.targets[1] = b;
     d.request_framing(drone, v);
-    walk(d, a, b, Vec3(0.5, 0, 0), 60);
+    walk(d, a, b, velocity, 60);
+  };
+  {
+    Id drone;
+    Director d;
+    framed_walk(d, drone, Vec3(0.5, 0, 0));
     EXPECT_GT(d.drone(drone).horizon, 1.0) << "walkers at 0.5 m/s, the drone 5 m away at 1.2 m/s cruise";
   }
   {
-    Id drone, a, b;
+    Id drone;
     Director d;
-    studio(d, drone, a, b);
-    anticipate(d, 2);
-    v.targets[0] = a;
-    v.targets[1] = b;
-    d.request_framing(drone, v);
-    walk(d, a, b, Vec3(0, 4, 0), 60);  // away from the drone at twice its top speed
+    framed_walk(d, drone, Vec3(0, 4, 0));  // away from the drone at twice its top speed
     EXPECT_EQ(d.drone(drone).horizon, 0.0);
     const Drone& dr = d.drone(drone);
     EXPECT_LT((dr.out.viewpoint - d.viewpoint(dr, 0)).norm(), 1e-9) << "the goal is where they are";
